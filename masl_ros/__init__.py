@@ -1,0 +1,1 @@
+"""masl_ros: model-assisted stochastic learning for robotic assembly (Marvel & Newman, 2011)."""

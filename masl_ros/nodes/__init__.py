@@ -1,0 +1,1 @@
+"""Thin rclpy nodes: translate parameters and messages, call the core."""
