@@ -41,7 +41,7 @@ def check_genes(genes, lo, hi, name='genes'):
         row, col = np.argwhere(outside)[0]
         raise ValueError(
             f'{name} must lie inside the gene bounds; row {row} element {col} is '
-            f'{genes[row, col]!r}, allowed [{lo[col]!r}, {hi[col]!r}]')
+            f'{float(genes[row, col])}, allowed [{float(lo[col])}, {float(hi[col])}]')
     return genes
 
 

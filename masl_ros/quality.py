@@ -13,6 +13,7 @@ import numbers
 
 import numpy as np
 
+from masl_ros.dataset import TrainingSet
 from masl_ros.model import check_bounds, check_genes, from_unit
 
 DEFAULT_GRID_STEP = 0.1
@@ -32,7 +33,8 @@ class ModelQuality:
     smoothness_error: float   # e_s, Eq. (9)
     frequency_score: float    # Phi, Eq. (10)
     quality: float            # Q, Eq. (11)
-    n_sequences: int          # training sequences behind e_fit
+    n_samples: int            # logged attempts behind the training set
+    n_sequences: int          # distinct training sequences behind e_fit
     n_repeated_sequences: int  # of those, the ones with a deviation, behind sigma_n
     n_surface_points: int     # model evaluations on the surface
     mutable_axes: tuple
@@ -171,22 +173,25 @@ def sample_surface(predict, lo, hi, mutable, reference, grid_step=DEFAULT_GRID_S
     return grids, sampling
 
 
-def assess_quality(predict, X, mean, std, lo, hi, mutable, reference,
+def assess_quality(predict, samples: TrainingSet, lo, hi, mutable, reference,
                    grid_step=DEFAULT_GRID_STEP, half_width=DEFAULT_HALF_WIDTH,
                    max_grid_points=DEFAULT_MAX_GRID_POINTS) -> ModelQuality:
     """Compute Eqs. (4)-(11) for a model ``predict(genes) -> performance``.
 
-    ``X`` are the training sequences with per-sequence ``mean`` and ``std``
-    (see :func:`masl_ros.dataset.group_repeats`); ``mutable`` is a boolean
-    mask or index list of the gene elements the surface spans; ``reference``
-    (e.g. the current best parent) supplies every other gene.
+    ``samples`` are the training sequences with their per-sequence mean and
+    standard deviation (from :func:`masl_ros.dataset.group_repeats`);
+    ``mutable`` is a boolean mask or index list of the gene elements the
+    surface spans; ``reference`` (e.g. the current best parent) supplies
+    every other gene.
     """
     lo, hi = check_bounds(lo, hi)
-    X = check_genes(X, lo, hi, name='X')
-    if np.shape(std) != np.shape(mean):
-        raise ValueError(f'std must have the shape of mean {np.shape(mean)}, got {np.shape(std)}')
-    e_fit = fit_error(np.asarray(predict(X), dtype=float), mean)  # Eq. (4)
-    sigma_n = natural_variance(std)  # Eq. (5)
+    X = check_genes(samples.genes, lo, hi, name='samples.genes')
+    if not (np.shape(samples.std) == np.shape(samples.mean) == (X.shape[0],)):
+        raise ValueError(f'samples.mean and samples.std need one value per sequence '
+                         f'({X.shape[0]}), got shapes {np.shape(samples.mean)} and '
+                         f'{np.shape(samples.std)}')
+    e_fit = fit_error(np.asarray(predict(X), dtype=float), samples.mean)  # Eq. (4)
+    sigma_n = natural_variance(samples.std)  # Eq. (5)
     grids, sampling = sample_surface(predict, lo, hi, mutable, reference, grid_step,
                                      max_grid_points)
     delta = potential_improvement(np.concatenate([g.ravel() for g in grids]))  # Eq. (7)
@@ -197,7 +202,8 @@ def assess_quality(predict, X, mean, std, lo, hi, mutable, reference,
         fit_error=e_fit, natural_variance=sigma_n, fitness=f, potential_improvement=delta,
         horizontal_score=h, smoothness_error=e_s, frequency_score=phi,
         quality=f * h * phi,  # Eq. (11)
-        n_sequences=X.shape[0], n_repeated_sequences=int(np.sum(~np.isnan(std))),
+        n_samples=samples.n_attempts, n_sequences=X.shape[0],
+        n_repeated_sequences=int(np.sum(~np.isnan(samples.std))),
         n_surface_points=sum(g.size for g in grids),
         mutable_axes=tuple(int(a) for a in _mutable_axes(mutable, lo.size)),
         grid_step=float(grid_step), half_width=half_width, sampling=sampling)
