@@ -1,0 +1,146 @@
+"""Attempt bookkeeping for a driver: free/busy cells, sends, time-outs and result matching.
+
+No ROS and no clock of its own: the caller passes monotonic seconds, so behaviour is
+deterministic. Each cell runs one attempt at a time.
+"""
+
+from collections import deque
+from dataclasses import dataclass
+import enum
+
+
+class ResultStatus(enum.Enum):
+    """What a received result turned out to be."""
+
+    NEW = 'new'               # first result, from the cell currently assigned
+    LATE = 'late'             # first result, from a cell whose assignment had timed out
+    DUPLICATE = 'duplicate'   # the attempt already has a result: drop
+    UNKNOWN = 'unknown'       # never submitted here: drop
+
+    @property
+    def counts(self) -> bool:
+        """Whether the result is the attempt's first and must be stored and told."""
+        return self in (ResultStatus.NEW, ResultStatus.LATE)
+
+
+@dataclass(frozen=True)
+class Send:
+    """An instruction to send ``attempt`` to ``cell_id`` now; ``n_sends`` counts this one."""
+
+    cell_id: str
+    attempt: object
+    sent_at_s: float
+    n_sends: int
+
+
+@dataclass(frozen=True)
+class Receipt:
+    """How a result was matched; ``attempt`` is None for an unknown one."""
+
+    status: ResultStatus
+    attempt: object
+
+
+class Dispatcher:
+    """Assigns submitted attempts (anything with a ``.key``) to free cells and matches results.
+
+    An attempt with no result ``timeout_s`` after it was sent is sent again, to another
+    free cell if there is one, else to the same. The first result of an attempt counts,
+    whichever send it answers; every later one is a duplicate.
+    """
+
+    def __init__(self, cell_ids=(), timeout_s: float = 60.0):
+        if not timeout_s > 0:
+            raise ValueError(f'timeout_s must be > 0, got {timeout_s!r}')
+        self.timeout_s = timeout_s
+        self._cells = {}          # cell id -> (key, sent_at_s) of its current send, or None
+        self._open = {}           # key -> attempt, submitted and without a result
+        self._queue = deque()     # keys to send, re-sends first
+        self._avoid = {}          # key -> cell ids that timed out on it
+        self._n_sends = {}        # key -> sends so far
+        self._current = {}        # key -> cell id of its latest send
+        self._done = set()
+        self.counts = {status: 0 for status in ResultStatus}
+        for cell_id in cell_ids:
+            self.add_cell(cell_id)
+
+    def add_cell(self, cell_id: str) -> None:
+        """Make a cell known (free); a known cell is left as it is."""
+        self._cells.setdefault(cell_id, None)
+
+    def remove_cell(self, cell_id: str) -> None:
+        """Forget a cell; its attempt in flight, if any, is queued to be sent again."""
+        send = self._cells.pop(cell_id, None)
+        if send is not None and self._current.get(send[0]) == cell_id:
+            del self._current[send[0]]
+            self._queue.appendleft(send[0])
+
+    @property
+    def cells(self) -> dict:
+        """Cell id -> whether it is busy."""
+        return {cell_id: send is not None for cell_id, send in self._cells.items()}
+
+    @property
+    def n_open(self) -> int:
+        """Submitted attempts still without a result."""
+        return len(self._open)
+
+    def submit(self, attempts) -> None:
+        """Queue attempts to be sent; ones already submitted here are ignored."""
+        for attempt in attempts:
+            key = attempt.key
+            if key not in self._open and key not in self._done:
+                self._open[key] = attempt
+                self._n_sends[key] = 0
+                self._queue.append(key)
+
+    def assign(self, now_s: float) -> list:
+        """Re-queue timed-out sends, then pair queued attempts with free cells; return the sends."""
+        self._expire(now_s)
+        sends = []
+        while self._queue:
+            free = [c for c, send in self._cells.items() if send is None]
+            if not free:
+                break
+            key = self._queue.popleft()
+            avoid = self._avoid.get(key, ())
+            cell_id = next((c for c in free if c not in avoid), free[0])
+            self._cells[cell_id] = (key, now_s)
+            self._current[key] = cell_id
+            self._n_sends[key] += 1
+            sends.append(Send(cell_id, self._open[key], now_s, self._n_sends[key]))
+        return sends
+
+    def receive(self, key, cell_id: str) -> Receipt:
+        """Match a result by ``(run_id, trial_id, repeat)``; a cell reporting its own attempt is freed."""
+        key = tuple(key)
+        send = self._cells.get(cell_id)
+        if send is not None and send[0] == key:
+            self._cells[cell_id] = None
+        if key in self._done:
+            return self._receipt(ResultStatus.DUPLICATE, None)
+        attempt = self._open.pop(key, None)
+        if attempt is None:
+            return self._receipt(ResultStatus.UNKNOWN, None)
+        status = ResultStatus.NEW if self._current.get(key) == cell_id else ResultStatus.LATE
+        self._done.add(key)
+        if key in self._queue:
+            self._queue.remove(key)
+        for name in (self._avoid, self._n_sends, self._current):
+            name.pop(key, None)
+        return self._receipt(status, attempt)
+
+    def _receipt(self, status, attempt):
+        self.counts[status] += 1
+        return Receipt(status, attempt)
+
+    def _expire(self, now_s):
+        for cell_id, send in self._cells.items():
+            if send is None or now_s - send[1] < self.timeout_s:
+                continue
+            key = send[0]
+            self._cells[cell_id] = None
+            if key in self._open and self._current.get(key) == cell_id:
+                self._avoid.setdefault(key, set()).add(cell_id)
+                del self._current[key]
+                self._queue.appendleft(key)

@@ -1,0 +1,304 @@
+"""The clan GA of method.md section 3, ask/tell shaped for an event-driven driver.
+
+All random draws of a generation happen when it starts (one generator per generation
+and clan, derived from the run seed), and selection happens only when the generation's
+complete set of results is in, so the order in which results arrive changes nothing.
+"""
+
+from dataclasses import dataclass
+import re
+from typing import NamedTuple
+
+import numpy as np
+
+from masl_ros.assist import Unassisted
+
+PARENT = 'parent'
+CHILD = 'child'
+_TRIAL_ID = re.compile(r'^g(\d+)-c(\d+)-m(\d+)$')
+
+
+class AttemptKey(NamedTuple):
+    """The stable identity of one attempt."""
+
+    run_id: str
+    trial_id: str
+    repeat: int
+
+
+def trial_id_of(generation: int, clan: int, member: int) -> str:
+    """Return the trial id of a gene sequence; member 0 is the clan's parent."""
+    return f'g{generation}-c{clan}-m{member}'
+
+
+def parse_trial_id(trial_id: str) -> tuple:
+    """Return ``(generation, clan, member)`` of a trial id, or raise ValueError."""
+    match = _TRIAL_ID.match(trial_id)
+    if match is None:
+        raise ValueError(f"trial id {trial_id!r} is not of the form 'g<gen>-c<clan>-m<member>'")
+    return tuple(int(x) for x in match.groups())
+
+
+def attempt_seed(run_seed: int, generation: int, clan: int, member: int, repeat: int) -> int:
+    """Return the start-uncertainty seed (uint32) of one attempt, fixed by its identity."""
+    sequence = np.random.SeedSequence(run_seed, spawn_key=(1, generation, clan, member, repeat))
+    return int(sequence.generate_state(1)[0])
+
+
+def _clan_rng(run_seed, generation, clan):
+    return np.random.default_rng(np.random.SeedSequence(run_seed, spawn_key=(0, generation, clan)))
+
+
+@dataclass(frozen=True, eq=False)
+class Trial:
+    """One gene sequence of a generation: the clan's parent (member 0) or a child."""
+
+    trial_id: str
+    generation: int
+    clan: int
+    member: int
+    genes: np.ndarray
+    origin: str = PARENT
+    note: str = ''
+
+    def __post_init__(self):
+        genes = np.array(self.genes, dtype=float)
+        genes.setflags(write=False)
+        object.__setattr__(self, 'genes', genes)
+
+    @property
+    def role(self) -> str:
+        """``'parent'`` or ``'child'``."""
+        return PARENT if self.member == 0 else CHILD
+
+
+@dataclass(frozen=True, eq=False)
+class Attempt:
+    """One evaluation (repeat) of a trial, as dispatched to a cell."""
+
+    run_id: str
+    trial: Trial
+    repeat: int
+    seed: int
+
+    @property
+    def key(self) -> AttemptKey:
+        """``(run_id, trial_id, repeat)``."""
+        return AttemptKey(self.run_id, self.trial.trial_id, self.repeat)
+
+    @property
+    def trial_id(self) -> str:
+        """The trial id."""
+        return self.trial.trial_id
+
+    @property
+    def genes(self) -> np.ndarray:
+        """The gene vector to evaluate."""
+        return self.trial.genes
+
+
+@dataclass(frozen=True, eq=False)
+class ClanSummary:
+    """One clan's generation: how its parent did, who won, and the next sigma.
+
+    Mean times count a failed attempt as ``t_max_s`` (it did not assemble in time).
+    """
+
+    clan: int
+    parent_mean_score: float
+    parent_mean_time_s: float
+    best_member: int
+    best_mean_score: float
+    best_mean_time_s: float
+    best_success_rate: float
+    child_took_over: bool
+    sigma_used: np.ndarray
+    sigma_next: np.ndarray
+    best_genes: np.ndarray
+    note: str
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able values."""
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True)
+class GenerationSummary:
+    """Every clan's summary of one completed generation (a point of the learning curve)."""
+
+    generation: int
+    clans: tuple
+
+    @property
+    def best_clan(self) -> ClanSummary:
+        """The clan whose winner has the highest mean score (lowest index on ties)."""
+        return max(self.clans, key=lambda c: (c.best_mean_score, -c.clan))
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able values."""
+        return {'generation': self.generation, 'clans': [c.to_dict() for c in self.clans]}
+
+
+class ClanGA:
+    """``n_clans`` independent clans evolved from one grandparent; feed it with ``tell``.
+
+    ``planned`` maps trial ids to stored ``Trial``s (from ``TrialStore.load_plan``): a
+    generation found there is taken as stored instead of drawn again, so a resumed run
+    evaluates exactly the children it had dispatched, even with a model in the loop.
+    """
+
+    def __init__(self, config, run_id: str, strategy=None, planned=None):
+        self.config = config
+        self.run_id = run_id
+        self.strategy = strategy if strategy is not None else Unassisted()
+        self.scoring = config.scoring
+        self.history = []
+        self._space = config.space
+        self._planned = dict(planned or {})
+        self._parents = np.tile(config.grandparent, (config.n_clans, 1))
+        self._sigmas = np.tile(config.sigma0, (config.n_clans, 1))
+        self.generation = 0
+        self._start_generation()
+
+    @property
+    def done(self) -> bool:
+        """Whether every generation is complete."""
+        return self.generation >= self.config.n_generations
+
+    @property
+    def parents(self) -> np.ndarray:
+        """Current parent of each clan, shape (n_clans, n_genes)."""
+        return self._parents.copy()
+
+    @property
+    def sigmas(self) -> np.ndarray:
+        """Current mutation spread of each clan, shape (n_clans, n_genes)."""
+        return self._sigmas.copy()
+
+    @property
+    def best_genes(self) -> np.ndarray:
+        """Winner of the best clan of the last completed generation (grandparent before)."""
+        if not self.history:
+            return self.config.grandparent.copy()
+        return self.history[-1].best_clan.best_genes.copy()
+
+    @property
+    def plan(self) -> tuple:
+        """The current generation's trials (empty when done); save it before dispatching."""
+        return self._plan
+
+    def attempts(self) -> list:
+        """All attempts of the current generation, ordered by clan, member, repeat."""
+        return [Attempt(self.run_id, trial, r, attempt_seed(
+                    self.config.seed, trial.generation, trial.clan, trial.member, r))
+                for trial in self._plan for r in range(self.config.n_repeats)]
+
+    def pending_attempts(self) -> list:
+        """Attempts of the current generation that have no result yet."""
+        return [a for a in self.attempts() if not self._told[self._index(a.key)]]
+
+    def tell(self, key: AttemptKey, result):
+        """Record one attempt's result; return the GenerationSummary it completed, else None.
+
+        Raises ValueError for an attempt that is not an open attempt of the current
+        generation (unknown, already told, or of another run or generation).
+        """
+        index = self._index(key)
+        if self._told[index]:
+            raise ValueError(f'attempt {tuple(key)} was already told')
+        self._scores[index] = self.scoring.score(result)
+        self._times_s[index] = result.time_s if result.succeeded else self.config.t_max_s
+        self._succeeded[index] = result.succeeded
+        self._told[index] = True
+        if not self._told.all():
+            return None
+        summary = self._finish_generation()
+        self.history.append(summary)
+        self.generation += 1
+        self._start_generation()
+        return summary
+
+    def replay(self, stored) -> int:
+        """Tell stored attempts (anything with ``.key`` and ``.result``) in generation order.
+
+        Returns how many were told. Used on resume, with the store's attempts of this run.
+        """
+        records = sorted(stored, key=lambda s: parse_trial_id(s.key.trial_id) + (s.key.repeat,))
+        for record in records:
+            self.tell(record.key, record.result)
+        return len(records)
+
+    def _index(self, key):
+        if key.run_id != self.run_id:
+            raise ValueError(f'attempt {tuple(key)} belongs to run {key.run_id!r}, '
+                             f'not {self.run_id!r}')
+        generation, clan, member = parse_trial_id(key.trial_id)
+        if generation != self.generation:
+            raise ValueError(f'attempt {tuple(key)} is of generation {generation}, but '
+                             f'generation {self.generation} is open')
+        c = self.config
+        if not (clan < c.n_clans and member <= c.n_children and 0 <= key.repeat < c.n_repeats):
+            raise ValueError(f'attempt {tuple(key)} is outside {c.n_clans} clans x '
+                             f'{c.n_children + 1} members x {c.n_repeats} repeats')
+        return clan, member, key.repeat
+
+    def _start_generation(self):
+        c = self.config
+        shape = (c.n_clans, c.n_children + 1, c.n_repeats)
+        self._scores = np.zeros(shape)
+        self._times_s = np.zeros(shape)
+        self._succeeded = np.zeros(shape, dtype=bool)
+        self._told = np.zeros(shape, dtype=bool)
+        self._plan = () if self.done else tuple(
+            t for clan in range(c.n_clans) for t in self._clan_trials(clan))
+
+    def _clan_trials(self, clan):
+        g = self.generation
+        ids = [trial_id_of(g, clan, m) for m in range(self.config.n_children + 1)]
+        if ids[0] in self._planned:
+            return self._stored_trials(ids)
+        parent = Trial(ids[0], g, clan, 0, self._parents[clan].copy())
+        choice = self.strategy.choose(g, self._parents[clan], self._sigmas[clan],
+                                      self.config.n_children, self._space,
+                                      _clan_rng(self.config.seed, g, clan))
+        return [parent] + [Trial(ids[m + 1], g, clan, m + 1, genes, origin, choice.note)
+                           for m, (genes, origin) in enumerate(zip(choice.children,
+                                                                   choice.origins))]
+
+    def _stored_trials(self, ids):
+        missing = [i for i in ids if i not in self._planned]
+        if missing:
+            raise ValueError(f'the stored plan lacks trials {missing}')
+        trials = [self._planned[i] for i in ids]
+        clan = trials[0].clan
+        if not np.array_equal(trials[0].genes, self._parents[clan]):
+            raise ValueError(f'stored parent {ids[0]} differs from the parent the results '
+                             f'select; the store does not belong to this config and seed')
+        return trials
+
+    def _finish_generation(self):
+        c = self.config
+        mean_scores = self._scores.mean(axis=2)
+        mean_times_s = self._times_s.mean(axis=2)
+        success_rates = self._succeeded.mean(axis=2)
+        clans = []
+        for clan in range(c.n_clans):
+            trials = self._plan[clan * (c.n_children + 1):(clan + 1) * (c.n_children + 1)]
+            best_child = 1 + int(np.argmax(mean_scores[clan, 1:]))  # first of equal bests
+            took_over = bool(mean_scores[clan, best_child] > mean_scores[clan, 0])  # ties: parent
+            winner = best_child if took_over else 0
+            sigma_used = self._sigmas[clan].copy()
+            # Eq. (2): bimodal learning rate
+            self._sigmas[clan] = sigma_used * (c.lambda_s if took_over else c.lambda_f)
+            self._parents[clan] = trials[winner].genes
+            clans.append(ClanSummary(
+                clan=clan, parent_mean_score=float(mean_scores[clan, 0]),
+                parent_mean_time_s=float(mean_times_s[clan, 0]), best_member=winner,
+                best_mean_score=float(mean_scores[clan, winner]),
+                best_mean_time_s=float(mean_times_s[clan, winner]),
+                best_success_rate=float(success_rates[clan, winner]),
+                child_took_over=took_over, sigma_used=sigma_used,
+                sigma_next=self._sigmas[clan].copy(), best_genes=trials[winner].genes.copy(),
+                note=trials[-1].note))
+        return GenerationSummary(self.generation, tuple(clans))

@@ -1,0 +1,206 @@
+"""Gene bounds, mutable mask, Eq. (1) mutation and the validated GA configuration."""
+
+from dataclasses import dataclass, fields
+import math
+
+import numpy as np
+
+from masl_ros.scoring import score_problems, Scoring
+
+
+class ConfigError(ValueError):
+    """Inconsistent GA parameters; ``problems`` lists every one found, not only the first."""
+
+    def __init__(self, problems):
+        self.problems = list(problems)
+        super().__init__(
+            f'{len(self.problems)} problem(s) in the GA parameters:\n  - '
+            + '\n  - '.join(self.problems))
+
+
+def _vector(name, value, dtype, problems):
+    """Return ``value`` as a 1-D array, or None after noting why it is not one."""
+    try:
+        array = np.array(value, dtype=dtype)
+    except (TypeError, ValueError):
+        problems.append(f'{name} must be a sequence of numbers, got {value!r}')
+        return None
+    if array.ndim != 1 or array.size == 0:
+        problems.append(f'{name} must be a non-empty 1-D sequence, got shape {array.shape}')
+        return None
+    if dtype is float and not np.all(np.isfinite(array)):
+        bad = np.flatnonzero(~np.isfinite(array)).tolist()
+        problems.append(f'{name} must be finite, non-finite at element(s) {bad}')
+        return None
+    array.setflags(write=False)
+    return array
+
+
+def _length_problems(n_genes, named_vectors):
+    return [f'{name} has {len(v)} elements, expected {n_genes} (one per gene, as lo)'
+            for name, v in named_vectors if v is not None and len(v) != n_genes]
+
+
+def _bound_problems(lo, hi):
+    return [f'bound of element {i}: lo {lo[i]} > hi {hi[i]}' for i in np.flatnonzero(lo > hi)]
+
+
+@dataclass(frozen=True, eq=False)
+class GeneSpace:
+    """Per-element finite range ``[lo, hi]`` and mutable flag of a gene vector."""
+
+    lo: np.ndarray
+    hi: np.ndarray
+    mutable: np.ndarray
+
+    def __post_init__(self):
+        problems = []
+        lo = _vector('lo', self.lo, float, problems)
+        hi = _vector('hi', self.hi, float, problems)
+        mutable = _vector('mutable', self.mutable, bool, problems)
+        if lo is not None:
+            problems += _length_problems(len(lo), [('hi', hi), ('mutable', mutable)])
+            if hi is not None and len(hi) == len(lo):
+                problems += _bound_problems(lo, hi)
+        if problems:
+            raise ConfigError(problems)
+        object.__setattr__(self, 'lo', lo)
+        object.__setattr__(self, 'hi', hi)
+        object.__setattr__(self, 'mutable', mutable)
+
+    @property
+    def n_genes(self) -> int:
+        """Length of a gene vector."""
+        return len(self.lo)
+
+    def contains(self, genes) -> bool:
+        """Whether every element of ``genes`` lies in its range."""
+        genes = np.asarray(genes, dtype=float)
+        return bool(np.all((genes >= self.lo) & (genes <= self.hi)))
+
+    def mutate(self, parent, sigma, n_children: int, rng: np.random.Generator) -> np.ndarray:
+        """Make ``n_children`` children of ``parent`` by Eq. (1); returns shape (n, n_genes).
+
+        ``c = p + N(0, diag(sigma^2))`` on mutable elements only; immutable elements are
+        copied from the parent. Each element is then held inside its range by clipping to
+        ``[lo, hi]`` (a draw past a bound lands on the bound).
+        """
+        parent = np.asarray(parent, dtype=float)
+        noise = rng.normal(0.0, 1.0, size=(n_children, self.n_genes)) * np.asarray(sigma)
+        children = parent + np.where(self.mutable, noise, 0.0)  # Eq. (1)
+        return np.clip(children, self.lo, self.hi)
+
+
+@dataclass(frozen=True, eq=False)
+class GAConfig:
+    """Every number of a clan-GA run, checked at construction.
+
+    Construction raises one ``ConfigError`` naming every problem (bounds with lo > hi,
+    sigma larger than its range, grandparent outside its bounds, zero clans, vectors of
+    the wrong length, non-finite values, ...). Defaults are the paper's valve-body run.
+    """
+
+    lo: np.ndarray
+    hi: np.ndarray
+    mutable: np.ndarray
+    sigma0: np.ndarray
+    grandparent: np.ndarray
+    n_clans: int = 4
+    n_children: int = 10
+    n_repeats: int = 5
+    n_generations: int = 20
+    lambda_s: float = 1.0
+    lambda_f: float = 0.85
+    beta: float = 1.0
+    t_max_s: float = 10.0
+    f_max_n: float = 50.0
+    seed: int = 0
+
+    def __post_init__(self):
+        problems = []
+        lo = _vector('lo', self.lo, float, problems)
+        hi = _vector('hi', self.hi, float, problems)
+        mutable = _vector('mutable', self.mutable, bool, problems)
+        sigma0 = _vector('sigma0', self.sigma0, float, problems)
+        grandparent = _vector('grandparent', self.grandparent, float, problems)
+        vectors = [('hi', hi), ('mutable', mutable), ('sigma0', sigma0),
+                   ('grandparent', grandparent)]
+        if lo is not None:
+            problems += _length_problems(len(lo), vectors)
+            if all(v is not None and len(v) == len(lo) for _, v in vectors):
+                problems += _element_problems(lo, hi, mutable, sigma0, grandparent)
+        problems += _count_problems(self)
+        problems += _rate_problems(self.lambda_s, self.lambda_f)
+        problems += score_problems(self.beta, self.t_max_s, self.f_max_n)
+        if problems:
+            raise ConfigError(problems)
+        for name, value in [('lo', lo), ('hi', hi), ('mutable', mutable), ('sigma0', sigma0),
+                            ('grandparent', grandparent)]:
+            object.__setattr__(self, name, value)
+
+    @property
+    def space(self) -> GeneSpace:
+        """The gene space (bounds and mutable mask)."""
+        return GeneSpace(self.lo, self.hi, self.mutable)
+
+    @property
+    def scoring(self) -> Scoring:
+        """The Eq. (3) score of this run."""
+        return Scoring(self.beta, self.t_max_s, self.f_max_n)
+
+    @property
+    def n_attempts(self) -> int:
+        """Attempts of the whole run: ``n_clans x (K + 1) x R x generations``."""
+        return self.n_clans * (self.n_children + 1) * self.n_repeats * self.n_generations
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able values (lists for vectors), e.g. for the trial store."""
+        out = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            out[f.name] = value.tolist() if isinstance(value, np.ndarray) else value
+        return out
+
+    @classmethod
+    def from_dict(cls, values: dict) -> 'GAConfig':
+        """Build from ``to_dict`` output (or a parameter file); unknown keys are refused."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ConfigError([f'unknown GA parameter(s) {unknown}; allowed: {sorted(known)}'])
+        return cls(**values)
+
+
+def _element_problems(lo, hi, mutable, sigma0, grandparent):
+    problems = _bound_problems(lo, hi)
+    span = hi - lo
+    for i in np.flatnonzero(sigma0 < 0.0):
+        problems.append(f'sigma0 of element {i} is {sigma0[i]}, must be >= 0')
+    for i in np.flatnonzero(mutable & (sigma0 > span) & (lo <= hi)):
+        problems.append(f'sigma0 of mutable element {i} is {sigma0[i]}, larger than its '
+                        f'range {span[i]} ([{lo[i]}, {hi[i]}])')
+    for i in np.flatnonzero((grandparent < lo) | (grandparent > hi)):
+        problems.append(f'grandparent element {i} is {grandparent[i]}, outside its bounds '
+                        f'[{lo[i]}, {hi[i]}]')
+    return problems
+
+
+def _count_problems(config):
+    problems = []
+    for name, minimum in [('n_clans', 1), ('n_children', 1), ('n_repeats', 1),
+                          ('n_generations', 1), ('seed', 0)]:
+        value = getattr(config, name)
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
+                or value < minimum:
+            problems.append(f'{name} must be an integer >= {minimum}, got {value!r}')
+    return problems
+
+
+def _rate_problems(lambda_s, lambda_f):
+    problems = []
+    if not (isinstance(lambda_s, (int, float)) and math.isfinite(lambda_s) and lambda_s > 0):
+        problems.append(f'lambda_s must be a finite number > 0, got {lambda_s!r}')
+    if not (isinstance(lambda_f, (int, float)) and math.isfinite(lambda_f)
+            and 0 < lambda_f <= 1):
+        problems.append(f'lambda_f must be in (0, 1], got {lambda_f!r}')
+    return problems
