@@ -3,7 +3,7 @@
 
 std_msgs/Header header
 string run_id            # the GA run this attempt belongs to
-uint64 trial_id          # one evaluated gene sequence of the run (generation, clan, member)
+string trial_id          # one evaluated gene sequence of the run, e.g. "g3-c1-m7" (generation, clan, member)
 uint32 repeat_index      # which of the R repeats of that sequence
 uint32 stage_count       # len(genes) / 20
 string cell_id           # the cell asked to run it ("" = any cell that hears it)

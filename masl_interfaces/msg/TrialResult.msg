@@ -9,7 +9,7 @@ uint8 ERROR = 5
 
 std_msgs/Header header
 string run_id
-uint64 trial_id
+string trial_id
 uint32 repeat_index
 uint32 stage_count
 string cell_id           # the cell that ran it

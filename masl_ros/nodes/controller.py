@@ -1,0 +1,141 @@
+"""The simulated IRC5 controller: a cell that runs gene sequences as attempts and reports them."""
+
+import concurrent.futures
+import queue
+import threading
+import time
+
+from geometry_msgs.msg import WrenchStamped
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+
+from masl_interfaces.msg import GeneSequence, TrialResult
+from masl_interfaces.srv import RunAttempt
+from masl_ros.nodes.convert import genes_of, request_problem, result_msg
+from masl_ros.nodes.entry import run
+from masl_ros.nodes.parameters import declare_parameters, ParamSpec
+from masl_ros.sim.cell import Cell
+from masl_ros.tasks import task_names
+from masl_ros.trial import AttemptResult, Outcome
+
+RESULTS_TOPIC = '/trial_results'
+TRIAL_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+
+PARAMETERS = (
+    ParamSpec('cell_id', '', 'Name reported with every result; empty: the node namespace.'),
+    ParamSpec('task', 'valve_body', 'The task this cell is set up for.', choices=task_names()),
+    ParamSpec('start_offset_max_m', 0.003,
+              'Start uncertainty: lateral x and y offsets drawn uniformly in +-this, m.',
+              minimum=0.0, maximum=0.02),
+    ParamSpec('wrench_rate_hz', 0.0,
+              'Rate of the wrist wrench and joint state streams in simulated time, Hz; 0 = off.',
+              minimum=0.0, maximum=1000.0),
+    ParamSpec('max_queued_attempts', 1000, 'Attempts held while the robot is busy.',
+              minimum=1, maximum=100000),
+)
+
+
+class Controller(Node):
+    """A cell: gene sequences in on ``gene_sequence``, results out on ``/trial_results``."""
+
+    def __init__(self, **kwargs):
+        super().__init__('controller', **kwargs)
+        self.config = declare_parameters(self, PARAMETERS)
+        self.cell_id = self.config['cell_id'] or self.get_namespace().strip('/') or 'cell'
+        self._results = self.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+        self._wrench = self.create_publisher(WrenchStamped, 'wrench', qos_profile_sensor_data)
+        self._joints = self.create_publisher(JointState, 'joint_states', qos_profile_sensor_data)
+        self.create_subscription(GeneSequence, 'gene_sequence', self._on_sequence, TRIAL_QOS)
+        # Reentrant: the service waits for the robot thread while topics keep flowing.
+        self.create_service(RunAttempt, 'run_attempt', self._on_run_attempt,
+                            callback_group=ReentrantCallbackGroup())
+        self._attempts = queue.Queue(maxsize=self.config['max_queued_attempts'])
+        self._stopping = threading.Event()
+        self._last_stream_s = float('-inf')
+        self._robot = threading.Thread(target=self._robot_loop, name='robot', daemon=True)
+        self._robot.start()
+        self.get_logger().info(
+            f'cell {self.cell_id!r} ready for task {self.config["task"]!r}')
+
+    def _on_sequence(self, msg: GeneSequence) -> None:
+        try:
+            self._attempts.put_nowait((msg, None))
+        except queue.Full:
+            self._publish(msg, AttemptResult(
+                Outcome.ERROR, detail=f'cell {self.cell_id} queue full '
+                f'({self.config["max_queued_attempts"]} attempts waiting)'), 0.0)
+
+    def _on_run_attempt(self, request, response):
+        done = concurrent.futures.Future()
+        self._attempts.put((request.sequence, done))
+        response.result = done.result()
+        return response
+
+    def _robot_loop(self) -> None:
+        cell = Cell(task=self.config['task'],
+                    start_offset_max_m=self.config['start_offset_max_m'])
+        try:
+            while not self._stopping.is_set():
+                try:
+                    msg, done = self._attempts.get(timeout=0.1)
+                except queue.Empty:
+                    continue
+                started = time.perf_counter()
+                result = self._attempt(cell, msg)
+                reply = self._publish(msg, result, time.perf_counter() - started)
+                if done is not None:
+                    done.set_result(reply)
+        finally:
+            cell.close()
+
+    def _attempt(self, cell: Cell, msg: GeneSequence) -> AttemptResult:
+        problem = request_problem(msg, self.config['task'])
+        if problem:
+            return AttemptResult(Outcome.INVALID_PARAMETERS, detail=problem)
+        self._last_stream_s = float('-inf')
+        on_tick = self._stream if self.config['wrench_rate_hz'] > 0.0 else None
+        try:
+            return cell.run_attempt(genes_of(msg), msg.seed, on_tick=on_tick)
+        except Exception as error:  # the cell must answer even when the simulation fails
+            self.get_logger().error(f'attempt {msg.trial_id}/{msg.repeat_index} failed: {error}')
+            return AttemptResult(Outcome.ERROR, detail=f'{type(error).__name__}: {error}')
+
+    def _publish(self, msg, result: AttemptResult, wall_time_s: float) -> TrialResult:
+        reply = result_msg(msg, result, self.cell_id, self.config['task'], wall_time_s,
+                           self.get_clock().now().to_msg())
+        self._results.publish(reply)
+        return reply
+
+    def _stream(self, state) -> None:
+        if state.time_s - self._last_stream_s < 1.0 / self.config['wrench_rate_hz']:
+            return
+        self._last_stream_s = state.time_s
+        stamp = self.get_clock().now().to_msg()
+        wrench = WrenchStamped()
+        wrench.header.stamp = stamp
+        wrench.header.frame_id = f'{self.cell_id}/tool0'
+        fx, fy, fz, tx, ty, tz = (float(v) for v in state.wrench_tool)
+        wrench.wrench.force.x, wrench.wrench.force.y, wrench.wrench.force.z = fx, fy, fz
+        wrench.wrench.torque.x, wrench.wrench.torque.y, wrench.wrench.torque.z = tx, ty, tz
+        self._wrench.publish(wrench)
+        joints = JointState(name=list(state.joint_names),
+                            position=[float(q) for q in state.joint_positions_rad],
+                            velocity=[float(v) for v in state.joint_velocities_rad_s])
+        joints.header.stamp = stamp
+        self._joints.publish(joints)
+
+    def destroy_node(self):
+        """Stop the robot thread after the attempt under way, then leave the graph."""
+        self._stopping.set()
+        self._robot.join(timeout=30.0)
+        return super().destroy_node()
+
+
+def main(args=None):
+    return run(Controller, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,56 @@
+"""Translate between masl_interfaces messages and the core's plain Python types."""
+
+import numpy as np
+
+from masl_interfaces.msg import GeneSequence, TrialResult
+from masl_ros.trial import AttemptResult, Outcome
+
+
+def genes_of(msg: GeneSequence) -> np.ndarray:
+    """Return the message's genes as a float array (validation is the cell's job)."""
+    return np.asarray(msg.genes, dtype=float)
+
+
+def result_msg(sequence: GeneSequence, result: AttemptResult, cell_id: str, task: str,
+               wall_time_s: float, stamp) -> TrialResult:
+    """Answer ``sequence`` with ``result``, carrying over its ids."""
+    return TrialResult(
+        header=sequence.header.__class__(stamp=stamp, frame_id=cell_id),
+        run_id=sequence.run_id,
+        trial_id=sequence.trial_id,
+        repeat_index=sequence.repeat_index,
+        stage_count=sequence.stage_count,
+        cell_id=cell_id,
+        task=task,
+        seed=sequence.seed,
+        outcome=int(result.outcome),
+        time_s=float(result.time_s),
+        mean_force_n=float(result.mean_force_n),
+        peak_force_n=float(result.peak_force_n),
+        stages_completed=int(result.stages_completed),
+        wall_time_s=float(wall_time_s),
+        detail=result.detail,
+        genes=[float(g) for g in sequence.genes],
+    )
+
+
+def attempt_of(msg: TrialResult) -> AttemptResult:
+    """Return the core's view of a result message; an unknown outcome raises ValueError."""
+    return AttemptResult(
+        outcome=Outcome(msg.outcome),
+        time_s=msg.time_s,
+        mean_force_n=msg.mean_force_n,
+        peak_force_n=msg.peak_force_n,
+        stages_completed=msg.stages_completed,
+        detail=msg.detail,
+    )
+
+
+def request_problem(msg: GeneSequence, cell_task: str) -> str:
+    """Say what makes a request unanswerable by this cell before any physics, or ''."""
+    if msg.task and msg.task != cell_task:
+        return f'unknown task {msg.task!r} for this cell: it runs {cell_task!r}'
+    if msg.stage_count * 20 != len(msg.genes):
+        return (f'stage_count {msg.stage_count} needs {msg.stage_count * 20} genes '
+                f'(20 per stage), got {len(msg.genes)}')
+    return ''

@@ -1,0 +1,36 @@
+"""The Jazzy ``main()`` shared by every executable: init, spin, clean shutdown."""
+
+import os
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+
+from masl_ros.nodes.parameters import ParameterError
+
+
+def run(node_class, args=None) -> int:
+    """Build ``node_class`` and spin it until Ctrl-C or an external shutdown.
+
+    Discovery defaults to this machine only: a user who wants a graph across
+    hosts sets ROS_AUTOMATIC_DISCOVERY_RANGE explicitly.
+    """
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = node_class()
+        # Several threads: a service callback may wait on work done elsewhere.
+        executor = MultiThreadedExecutor(num_threads=4)
+        executor.add_node(node)
+        executor.spin()
+    except ParameterError as error:
+        print(f'[FATAL] {error}', file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
