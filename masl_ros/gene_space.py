@@ -179,7 +179,7 @@ def _element_problems(lo, hi, mutable, sigma0, grandparent):
     for i in np.flatnonzero(mutable & (sigma0 > span) & (lo <= hi)):
         problems.append(f'sigma0 of mutable element {i} is {sigma0[i]}, larger than its '
                         f'range {span[i]} ([{lo[i]}, {hi[i]}])')
-    for i in np.flatnonzero((grandparent < lo) | (grandparent > hi)):
+    for i in np.flatnonzero(((grandparent < lo) | (grandparent > hi)) & (lo <= hi)):
         problems.append(f'grandparent element {i} is {grandparent[i]}, outside its bounds '
                         f'[{lo[i]}, {hi[i]}]')
     return problems
