@@ -59,7 +59,8 @@ def group_repeats(genes, performance, ddof=1) -> TrainingSet:
     if not np.all(np.isfinite(genes)):
         raise ValueError('genes must be finite; found nan or inf')
     if not np.all(np.isfinite(performance)):
-        raise ValueError('performance must be finite; found nan or inf (score failures as a value)')
+        raise ValueError(
+            'performance must be finite; found nan or inf (give failed attempts a score)')
     if ddof not in (0, 1):
         raise ValueError(f'ddof must be 0 or 1, got {ddof!r}')
 
