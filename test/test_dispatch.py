@@ -1,0 +1,145 @@
+"""Dispatch bookkeeping: free/busy cells, time-out re-sends, late/duplicate/unknown results."""
+
+from dataclasses import dataclass
+
+import pytest
+
+from masl_ros.dispatch import Dispatcher, ResultStatus
+
+
+@dataclass(frozen=True)
+class Job:
+    trial_id: str
+    repeat: int = 0
+
+    @property
+    def key(self):
+        return ('run', self.trial_id, self.repeat)
+
+
+def jobs(n):
+    return [Job(f'g0-c0-m{i}') for i in range(n)]
+
+
+def test_attempts_go_to_free_cells_only_and_the_rest_wait():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(3))
+    sends = dispatcher.assign(now_s=0.0)
+    assert [(s.cell_id, s.attempt.trial_id) for s in sends] == [('a', 'g0-c0-m0'),
+                                                                 ('b', 'g0-c0-m1')]
+    assert dispatcher.cells == {'a': True, 'b': True}
+    assert dispatcher.assign(now_s=1.0) == []
+
+
+def test_a_cell_that_reports_becomes_free_and_gets_the_next_attempt():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(3))
+    dispatcher.assign(0.0)
+    receipt = dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    assert receipt.status is ResultStatus.NEW and receipt.attempt.trial_id == 'g0-c0-m1'
+    assert dispatcher.cells == {'a': True, 'b': False}
+    assert [(s.cell_id, s.attempt.trial_id) for s in dispatcher.assign(1.0)] == [
+        ('b', 'g0-c0-m2')]
+
+
+def test_a_timed_out_attempt_is_sent_again_to_another_free_cell():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(2))
+    dispatcher.assign(0.0)
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    assert dispatcher.assign(9.9) == []
+    [resend] = dispatcher.assign(10.0)
+    assert (resend.cell_id, resend.attempt.trial_id, resend.n_sends) == ('b', 'g0-c0-m0', 2)
+
+
+def test_with_one_cell_a_timed_out_attempt_goes_to_the_same_cell():
+    dispatcher = Dispatcher(['a'], timeout_s=5.0)
+    dispatcher.submit(jobs(2))
+    dispatcher.assign(0.0)
+    [resend] = dispatcher.assign(6.0)
+    assert (resend.cell_id, resend.attempt.trial_id) == ('a', 'g0-c0-m0')
+
+
+def test_a_late_result_counts_once_and_the_resent_copy_is_a_duplicate():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    dispatcher.assign(10.0)  # re-sent to b
+    late = dispatcher.receive(('run', 'g0-c0-m0', 0), 'a')
+    copy = dispatcher.receive(('run', 'g0-c0-m0', 0), 'b')
+    assert (late.status, copy.status) == (ResultStatus.LATE, ResultStatus.DUPLICATE)
+    assert late.status.counts and not copy.status.counts and copy.attempt is None
+    assert dispatcher.cells == {'a': False, 'b': False} and dispatcher.n_open == 0
+
+
+def test_a_result_from_a_removed_cell_counts_and_cancels_its_resend():
+    dispatcher = Dispatcher(['a'], timeout_s=10.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    dispatcher.remove_cell('a')  # queues the attempt to be sent again
+    assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'a').status is ResultStatus.LATE
+    dispatcher.add_cell('c')
+    assert dispatcher.assign(1.0) == []
+
+
+def test_unknown_and_duplicate_results_are_recognised_and_counted():
+    dispatcher = Dispatcher(['a'], timeout_s=10.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    statuses = [dispatcher.receive(key, 'a').status for key in [
+        ('run', 'g0-c0-m0', 0), ('run', 'g0-c0-m0', 0), ('run', 'g9-c0-m0', 0),
+        ('other', 'g0-c0-m0', 0)]]
+    assert statuses == [ResultStatus.NEW, ResultStatus.DUPLICATE, ResultStatus.UNKNOWN,
+                        ResultStatus.UNKNOWN]
+    assert dispatcher.counts == {ResultStatus.NEW: 1, ResultStatus.LATE: 0,
+                                 ResultStatus.DUPLICATE: 1, ResultStatus.UNKNOWN: 2}
+
+
+def test_a_cell_busy_with_a_cancelled_copy_is_freed_by_its_timeout():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    dispatcher.assign(10.0)  # re-sent to b
+    dispatcher.receive(('run', 'g0-c0-m0', 0), 'a')
+    assert dispatcher.cells == {'a': False, 'b': True}
+    assert dispatcher.assign(20.0) == []
+    assert dispatcher.cells == {'a': False, 'b': False}
+
+
+def test_a_removed_cells_attempt_is_sent_elsewhere():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(2))
+    dispatcher.assign(0.0)
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    dispatcher.remove_cell('a')
+    [send] = dispatcher.assign(1.0)
+    assert (send.cell_id, send.attempt.trial_id) == ('b', 'g0-c0-m0')
+
+
+def test_submitting_an_attempt_twice_sends_it_once():
+    dispatcher = Dispatcher(['a', 'b', 'c'], timeout_s=10.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.submit(jobs(1))
+    assert len(dispatcher.assign(0.0)) == 1
+
+
+def test_every_attempt_gets_exactly_one_counted_result_despite_timeouts():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=3.0)
+    dispatcher.submit(jobs(20))
+    counted, now_s, in_flight = [], 0.0, []
+    while dispatcher.n_open:
+        in_flight += dispatcher.assign(now_s)
+        now_s += 1.0
+        # cell b answers every send after 4 s (too late), cell a after 1 s.
+        due = [s for s in in_flight if now_s - s.sent_at_s >= (1.0 if s.cell_id == 'a' else 4.0)]
+        for send in due:
+            in_flight.remove(send)
+            receipt = dispatcher.receive(send.attempt.key, send.cell_id)
+            if receipt.status.counts:
+                counted.append(receipt.attempt.trial_id)
+    assert sorted(counted) == sorted(j.trial_id for j in jobs(20))
+
+
+def test_a_non_positive_timeout_is_refused():
+    with pytest.raises(ValueError, match='timeout_s must be > 0'):
+        Dispatcher(['a'], timeout_s=0)

@@ -1,0 +1,172 @@
+"""The SQLite trial store: durable, idempotent, refuses a resumed run with another config."""
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from masl_ros.ga import ClanGA
+from masl_ros.gene_space import GAConfig
+from masl_ros.store import RunConfigMismatch, TrialStore
+from masl_ros.trial import AttemptResult, Outcome
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONFIG = GAConfig(lo=[0.0, -1.0], hi=[1.0, 1.0], mutable=[True, True], sigma0=[0.1, 0.2],
+                  grandparent=[0.5, 0.0], n_clans=2, n_children=2, n_repeats=2,
+                  n_generations=2)
+
+
+@pytest.fixture
+def store(tmp_path):
+    with TrialStore(tmp_path / 'trials.db') as s:
+        s.open_run('run', CONFIG.to_dict(), task='valve_body')
+        yield s
+
+
+def attempts(run_id='run', config=CONFIG):
+    return ClanGA(config, run_id).attempts()
+
+
+RESULT = AttemptResult(Outcome.SUCCESS, time_s=1.25, mean_force_n=4.5, peak_force_n=9.0,
+                       stages_completed=1, detail='inserted')
+
+
+def test_the_database_is_in_wal_mode(store):
+    with sqlite3.connect(store.path) as db:
+        assert db.execute('PRAGMA journal_mode').fetchone()[0] == 'wal'
+
+
+def test_a_duplicate_attempt_is_recognised_and_kept_once(store):
+    attempt = attempts()[0]
+    assert store.record(attempt, RESULT, 0.875, 'cell_a') is True
+    assert store.record(attempt, RESULT, 0.875, 'cell_b') is False
+    assert store.count('run') == 1
+    assert store.attempts('run')[0].cell_id == 'cell_a'
+
+
+def test_an_attempt_round_trips_exactly(store):
+    attempt = attempts()[3]
+    store.record(attempt, RESULT, 0.875, 'cell_a', sent_at=100.0, received_at=101.5)
+    stored = store.attempts('run')[0]
+    assert stored.key == attempt.key and stored.attempt.seed == attempt.seed
+    np.testing.assert_array_equal(stored.attempt.genes, attempt.genes)
+    assert stored.result == RESULT and stored.score == 0.875
+    assert (stored.sent_at, stored.received_at) == (100.0, 101.5)
+    assert stored.attempt.trial.role == attempt.trial.role
+
+
+def test_committed_attempts_survive_reopening(tmp_path):
+    path = tmp_path / 'trials.db'
+    with TrialStore(path) as first:
+        first.open_run('run', CONFIG.to_dict())
+        for attempt in attempts()[:5]:
+            first.record(attempt, RESULT, 0.5)
+    with TrialStore(path) as second:
+        assert second.open_run('run', CONFIG.to_dict()) is False
+        assert second.count('run') == 5
+
+
+def test_a_resume_with_another_config_is_refused_naming_the_differences(store):
+    changed = dict(CONFIG.to_dict(), n_clans=3, lambda_f=0.9)
+    with pytest.raises(RunConfigMismatch) as error:
+        store.open_run('run', changed, task='valve_body')
+    text = str(error.value)
+    assert "run 'run' exists" in text
+    assert 'config.n_clans: stored 2, given 3' in text
+    assert 'config.lambda_f: stored 0.85, given 0.9' in text
+
+
+def test_a_resume_with_another_task_is_refused(store):
+    with pytest.raises(RunConfigMismatch, match="task: stored 'valve_body', given 'puzzle'"):
+        store.open_run('run', CONFIG.to_dict(), task='puzzle')
+
+
+def test_a_plan_round_trips_and_saving_it_twice_is_harmless(store):
+    ga = ClanGA(CONFIG, 'run')
+    store.save_plan('run', ga.plan)
+    store.save_plan('run', ga.plan)
+    plan = store.load_plan('run')
+    assert sorted(plan) == sorted(t.trial_id for t in ga.plan)
+    for trial in ga.plan:
+        np.testing.assert_array_equal(plan[trial.trial_id].genes, trial.genes)
+        assert plan[trial.trial_id].origin == trial.origin
+
+
+def test_dataset_selects_by_run_and_by_task(store):
+    other = GAConfig.from_dict(dict(CONFIG.to_dict(), seed=1))
+    store.open_run('other', other.to_dict(), task='puzzle')
+    for attempt in attempts()[:4]:
+        store.record(attempt, RESULT, 0.875)
+    failed = AttemptResult(Outcome.TIMEOUT, time_s=10.0)
+    for attempt in attempts('other', other)[:3]:
+        store.record(attempt, failed, 0.0)
+    data = store.dataset(task='valve_body')
+    assert data.genes.shape == (4, 2) and list(data.run_id) == ['run'] * 4
+    np.testing.assert_array_equal(data.score, 0.875)
+    assert list(store.dataset(run_id='other').outcome) == [Outcome.TIMEOUT] * 3
+    assert len(store.dataset().score) == 7
+
+
+def test_dataset_of_an_empty_selection_is_empty(store):
+    assert store.dataset(task='nothing').genes.shape == (0, 0)
+
+
+def test_dataset_refuses_mixed_gene_lengths(store):
+    longer = GAConfig.from_dict(dict(CONFIG.to_dict(), lo=[0.0] * 3, hi=[1.0] * 3,
+                                     mutable=[True] * 3, sigma0=[0.1] * 3,
+                                     grandparent=[0.5] * 3))
+    store.open_run('long', longer.to_dict())
+    store.record(attempts()[0], RESULT, 0.5)
+    store.record(attempts('long', longer)[0], RESULT, 0.5)
+    with pytest.raises(ValueError, match=r'lengths \[2, 3\]'):
+        store.dataset()
+
+
+def test_pandas_reads_the_attempts_table(store):
+    for attempt in attempts()[:3]:
+        store.record(attempt, RESULT, 0.875, 'cell_a')
+    with sqlite3.connect(store.path) as db:
+        frame = pd.read_sql('SELECT * FROM attempts', db)
+    assert len(frame) == 3
+    assert {'run_id', 'trial_id', 'repeat', 'genes_json', 'outcome_name', 'time_s',
+            'score', 'cell_id', 'generation', 'clan', 'role'} <= set(frame.columns)
+    assert list(frame.outcome_name) == ['SUCCESS'] * 3
+
+
+WRITER = textwrap.dedent('''
+    import sys
+    from masl_ros.ga import ClanGA
+    from masl_ros.gene_space import GAConfig
+    from masl_ros.store import TrialStore
+    from masl_ros.trial import AttemptResult, Outcome
+    config = GAConfig(lo=[0.0], hi=[1.0], mutable=[True], sigma0=[0.1], grandparent=[0.5],
+                      n_clans=4, n_children=10, n_repeats=5, n_generations=1)
+    store = TrialStore(sys.argv[1])
+    store.open_run('run', config.to_dict())
+    for attempt in ClanGA(config, 'run').attempts():
+        store.record(attempt, AttemptResult(Outcome.SUCCESS, 1.0), 0.9)
+        print(attempt.trial_id, attempt.repeat, flush=True)
+    input()
+''')
+
+
+def test_attempts_committed_before_a_kill_9_are_all_there(tmp_path):
+    path = tmp_path / 'trials.db'
+    env = dict(os.environ, PYTHONPATH=REPO)
+    writer = subprocess.Popen([sys.executable, '-c', WRITER, str(path)], env=env,
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        reported = [writer.stdout.readline() for _ in range(30)]
+    finally:
+        writer.send_signal(signal.SIGKILL)
+        writer.wait()
+    assert all(reported)
+    with TrialStore(path) as store:
+        assert store.count('run') >= 30
+        assert len({a.key for a in store.attempts('run')}) == store.count('run')
