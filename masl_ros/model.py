@@ -84,6 +84,9 @@ class PerformanceModel(RegressorMixin, BaseEstimator):
     projected gradient), so a fit usually stops well before the cap.
     ``random_state`` is None, an int, or a ``numpy.random.Generator`` (one
     seed is drawn from it per fit).
+
+    ``fit`` replaces the learned attributes one by one: to keep serving
+    predictions while retraining, fit a ``sklearn.base.clone`` and swap it in.
     """
 
     def __init__(self, lo, hi, hidden_layer_sizes=(20,), max_epochs=5000, solver='lbfgs',
@@ -102,6 +105,8 @@ class PerformanceModel(RegressorMixin, BaseEstimator):
         """Train on gene sequences ``X`` (n, n_genes) and their performance ``y`` (n,)."""
         lo, hi = check_bounds(self.lo, self.hi)
         X = check_genes(X, lo, hi, name='X')
+        if X.shape[0] == 0:
+            raise ValueError('fit needs at least one gene sequence; X has no rows')
         y = np.asarray(y, dtype=float)
         if y.shape != (X.shape[0],):
             raise ValueError(f'y must have shape ({X.shape[0]},), one value per row of X, '
@@ -131,6 +136,8 @@ class PerformanceModel(RegressorMixin, BaseEstimator):
         """Predict performance, in the training target's units, for gene sequences ``X``."""
         check_is_fitted(self, 'mlp_')
         X = check_genes(X, self.lo_, self.hi_, name='X')
+        if X.shape[0] == 0:
+            return np.empty(0)
         unit = self.mlp_.predict(to_unit(X, self.lo_, self.hi_))
         return self.target_center_ + self.target_half_range_ * unit
 

@@ -114,6 +114,14 @@ def test_bad_genes_are_named_in_fit_and_predict(genes, message):
         model.predict(genes)
 
 
+def test_no_candidates_give_no_predictions_but_no_samples_cannot_be_fitted():
+    genes, time_s = smooth_task(20, np.random.default_rng(4))
+    model = small_model(random_state=0).fit(genes, time_s)
+    assert model.predict(np.empty((0, 4))).shape == (0,)
+    with pytest.raises(ValueError, match='at least one gene sequence'):
+        small_model().fit(np.empty((0, 4)), np.empty(0))
+
+
 def test_bad_targets_are_named():
     genes, time_s = smooth_task(20, np.random.default_rng(4))
     with pytest.raises(ValueError, match='one value per row'):
