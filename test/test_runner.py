@@ -1,0 +1,113 @@
+"""The synchronous run loop and its resume semantics after a crash at any point."""
+
+import numpy as np
+import pytest
+
+from masl_ros.assist import ModelRanked
+from masl_ros.gene_space import GAConfig
+from masl_ros.runner import run
+from masl_ros.store import RunConfigMismatch, TrialStore
+from masl_ros.trial import AttemptResult, Outcome
+
+TARGET = np.array([0.4, -0.3])
+CONFIG = GAConfig(lo=[-1.0, -1.0], hi=[1.0, 1.0], mutable=[True, True], sigma0=[0.3, 0.3],
+                  grandparent=[-0.4, 0.4], n_clans=2, n_children=3, n_repeats=2,
+                  n_generations=5, seed=3)
+
+
+class Crash(Exception):
+    """The simulated kill."""
+
+
+class Bowl:
+    """A noisy bowl task that records what it evaluated and can crash after N attempts."""
+
+    def __init__(self, crash_after=None):
+        self.crash_after = crash_after
+        self.evaluated = []
+
+    def __call__(self, attempt):
+        if self.crash_after is not None and len(self.evaluated) == self.crash_after:
+            raise Crash
+        self.evaluated.append(attempt.key)
+        noise = np.random.default_rng(attempt.seed).normal(0.0, 0.05)
+        time_s = 1.0 + 4.0 * float(np.sum((attempt.genes - TARGET) ** 2)) + noise
+        outcome = Outcome.SUCCESS if time_s < 3.0 else Outcome.TIMEOUT
+        return AttemptResult(outcome, time_s=time_s, mean_force_n=5.0)
+
+
+def closeness(candidates):
+    return -np.sum((candidates - TARGET) ** 2, axis=1)
+
+
+@pytest.fixture
+def store(tmp_path):
+    with TrialStore(tmp_path / 'trials.db', synchronous='NORMAL') as s:
+        yield s
+
+
+def test_an_uninterrupted_run_stores_every_attempt_once_and_improves(store):
+    summaries = []
+    outcome = run(store, 'run', CONFIG, Bowl(), on_generation=summaries.append)
+    assert outcome.evaluated == store.count('run') == CONFIG.n_attempts == 80
+    assert len({a.key for a in store.attempts('run')}) == 80
+    assert [s.generation for s in summaries] == list(range(5))
+    assert summaries[-1].best_clan.best_mean_score > summaries[0].clans[0].parent_mean_score
+
+
+@pytest.mark.parametrize('crash_after', [0, 1, 15, 16, 17, 79])
+def test_a_resumed_run_loses_nothing_reruns_nothing_and_ends_like_an_uninterrupted_one(
+        tmp_path, crash_after):
+    with TrialStore(tmp_path / 'reference.db', synchronous='NORMAL') as reference_store:
+        reference = run(reference_store, 'run', CONFIG, Bowl()).ga
+    with TrialStore(tmp_path / 'crashed.db', synchronous='NORMAL') as store:
+        first = Bowl(crash_after)
+        with pytest.raises(Crash):
+            run(store, 'run', CONFIG, first)
+        assert store.count('run') == crash_after
+        second = Bowl()
+        resumed = run(store, 'run', CONFIG, second)
+        assert not set(first.evaluated) & set(second.evaluated)
+        assert resumed.replayed == crash_after
+        assert resumed.evaluated == CONFIG.n_attempts - crash_after
+        assert store.count('run') == CONFIG.n_attempts
+    np.testing.assert_array_equal(resumed.ga.parents, reference.parents)
+    np.testing.assert_array_equal(resumed.ga.sigmas, reference.sigmas)
+    assert [s.to_dict() for s in resumed.ga.history] == [s.to_dict() for s in reference.history]
+
+
+def test_resuming_a_finished_run_evaluates_nothing(store):
+    first = run(store, 'run', CONFIG, Bowl())
+    again = run(store, 'run', CONFIG, Bowl(crash_after=0))
+    assert again.evaluated == 0 and again.replayed == CONFIG.n_attempts
+    np.testing.assert_array_equal(again.ga.best_genes, first.ga.best_genes)
+
+
+def test_a_resume_with_another_config_is_refused(store):
+    with pytest.raises(Crash):
+        run(store, 'run', CONFIG, Bowl(crash_after=5))
+    other = GAConfig.from_dict(dict(CONFIG.to_dict(), n_children=4))
+    with pytest.raises(RunConfigMismatch, match='config.ga.n_children: stored 3, given 4'):
+        run(store, 'run', other, Bowl())
+
+
+def test_a_resume_with_another_strategy_is_refused(store):
+    with pytest.raises(Crash):
+        run(store, 'run', CONFIG, Bowl(crash_after=5))
+    with pytest.raises(RunConfigMismatch, match='config.assist.strategy'):
+        run(store, 'run', CONFIG, Bowl(), strategy=ModelRanked(closeness, 20))
+
+
+def test_an_assisted_run_resumes_the_children_it_had_stored_even_if_the_model_changed(store):
+    assisted = ModelRanked(closeness, candidate_pool=20, warmup_generations=1)
+    with pytest.raises(Crash):
+        run(store, 'run', CONFIG, Bowl(crash_after=20), strategy=assisted)  # inside gen 1
+    stored = store.load_plan('run')
+    assert {t.origin for t in stored.values() if t.generation == 1 and t.member} == {'model'}
+    contrary = ModelRanked(lambda c: -closeness(c), candidate_pool=20, warmup_generations=1)
+    second = Bowl()
+    run(store, 'run', CONFIG, second, strategy=contrary)
+    generation_1 = {a.key.trial_id: a.attempt.genes for a in store.attempts('run')
+                    if a.attempt.trial.generation == 1}
+    for trial_id, genes in generation_1.items():
+        np.testing.assert_array_equal(genes, stored[trial_id].genes)
