@@ -1,0 +1,196 @@
+"""The simulated IRC5 cell: runs gene sequences as force-controlled primitives on a task."""
+
+from dataclasses import dataclass, field
+
+from masl_ros.genes import GeneError, validate_genes
+from masl_ros.sim.force_control import Admittance, ForceControlSettings
+from masl_ros.sim.ft_sensor import FtSensor
+from masl_ros.sim.primitives import pattern_for
+from masl_ros.sim.robot import Robot
+from masl_ros.tasks import get_task
+from masl_ros.trial import AttemptResult, Outcome
+import numpy as np
+import pybullet
+
+SEED_JOINTS_RAD = (0.0, 0.5, 0.3, 0.0, 0.8, 0.0)
+
+
+@dataclass(frozen=True)
+class CellState:
+    """What the controller sees each control tick (wrench: tool frame, tared, filtered)."""
+
+    time_s: float
+    wrench_tool: tuple
+    joint_names: tuple
+    joint_positions_rad: tuple
+    joint_velocities_rad_s: tuple
+
+
+@dataclass(frozen=True)
+class CellSettings:
+    """Simulation and controller rates; the physics levers of speed and fidelity."""
+
+    time_step_s: float = 1.0 / 240.0
+    control_period_steps: int = 2
+    solver_iterations: int = 10
+    force_control: ForceControlSettings = field(default_factory=ForceControlSettings)
+
+
+class _StageEnd(Exception):
+    def __init__(self, outcome, detail):
+        super().__init__(detail)
+        self.outcome = outcome
+        self.detail = detail
+
+
+class Cell:
+    """One robot cell in its own pybullet DIRECT client: the IRB-140, the F/T sensor, a task.
+
+    ``options`` go to the task (see its class); ``settings`` is a :class:`CellSettings`.
+    """
+
+    def __init__(self, task='valve_body', settings=None, **options):
+        self.settings = settings or CellSettings()
+        self.task = get_task(task, **options)
+        self.client = pybullet.connect(pybullet.DIRECT)
+        client = self.client
+        pybullet.setGravity(0, 0, -9.81, physicsClientId=client)
+        pybullet.setPhysicsEngineParameter(
+            fixedTimeStep=self.settings.time_step_s,
+            numSolverIterations=self.settings.solver_iterations, physicsClientId=client)
+        self.robot = Robot(client, self.task.tool_file, self.task.tool_substitutions())
+        self.robot.contact_links(self.task.contact_links())
+        self.sensor = FtSensor(client, self.robot.body, self.robot.sensor_joint)
+        self.task.build(client, self.robot)
+        self.home_joints_rad = self.robot.chain.inverse(self.task.home_pose(),
+                                                        SEED_JOINTS_RAD, iterations=30)
+        self.robot.set_joints(self.home_joints_rad)
+        self._initial_state = pybullet.saveState(physicsClientId=client)
+
+    def close(self):
+        """Disconnect the pybullet client."""
+        if self.client is not None:
+            pybullet.disconnect(physicsClientId=self.client)
+            self.client = None
+
+    def reset(self, rng):
+        """Restore the initial scene and put the tool at this attempt's start pose."""
+        pybullet.restoreState(self._initial_state, physicsClientId=self.client)
+        start = self.robot.chain.inverse(self.task.start_pose(rng), self.home_joints_rad,
+                                         iterations=10)
+        self.robot.set_joints(start)
+        self._joints_rad = start
+        self._target = self.robot.chain.forward(start)
+        self._step()
+
+    def run_attempt(self, genes, seed, on_tick=None):
+        """Run one attempt of ``genes`` from the start uncertainty of ``seed``.
+
+        Invalid genes give ``INVALID_PARAMETERS`` with the reason; the same seed and
+        genes give the same result.
+        """
+        try:
+            stages = validate_genes(genes)
+        except GeneError as error:
+            return AttemptResult(Outcome.INVALID_PARAMETERS, detail=str(error))
+        self.reset(np.random.default_rng(seed))
+        self._time_s = 0.0
+        self._forces_n = []
+        self._on_tick = on_tick
+        for number, stage in enumerate(stages):
+            try:
+                self._run_stage(stage)
+            except _StageEnd as end:
+                return self._result(end.outcome, number, f'stage {number}: {end.detail}')
+        assembled, detail = self.task.is_assembled(self.client, self.robot)
+        if assembled:
+            return self._result(Outcome.SUCCESS, len(stages), detail)
+        return self._result(Outcome.SEARCH_EXHAUSTED, len(stages),
+                            f'all stages ended but the part is not assembled: {detail}')
+
+    def _result(self, outcome, stages_completed, detail):
+        forces = np.clip(self._forces_n, 0.0, None) if self._forces_n else np.zeros(1)
+        return AttemptResult(outcome, time_s=self._time_s, mean_force_n=float(forces.mean()),
+                             peak_force_n=float(forces.max()),
+                             stages_completed=stages_completed, detail=detail)
+
+    def _in_contact(self):
+        return bool(pybullet.getContactPoints(bodyA=self.robot.body,
+                                              physicsClientId=self.client))
+
+    def _step(self):
+        for _ in range(self.settings.control_period_steps):
+            pybullet.stepSimulation(physicsClientId=self.client)
+            self.sensor.sample()
+
+    def _run_stage(self, stage):
+        """Run one primitive until an end condition; raise _StageEnd unless it succeeded."""
+        params = stage.params
+        pattern = pattern_for(stage)
+        admittance = Admittance(self.settings.force_control)
+        if not self._in_contact():
+            self.sensor.tare()
+        self.sensor.wrench()
+        start = self._target.copy()
+        start_tcp, _ = self.robot.tcp_pose()
+        axis = start[:3, 2]
+        dt_s = self.settings.time_step_s * self.settings.control_period_steps
+        stage_time_s = 0.0
+        force_ref_n = params['force_n'] if pattern.presses else 0.0
+        while True:
+            wrench = self.sensor.wrench()
+            self._supervise(wrench, params)
+            if self._on_tick is not None:
+                self._on_tick(self._state(wrench))
+            advance_m = float(np.dot(self.robot.tcp_pose()[0] - start_tcp, axis))
+            if pattern.presses and advance_m >= params['depth_m']:
+                return
+            if not pattern.presses and wrench[2] >= params['stop_force_n']:
+                return
+            if pattern.exhausted:
+                if pattern.presses:
+                    raise _StageEnd(Outcome.SEARCH_EXHAUSTED, 'search pattern exhausted')
+                return
+            if stage_time_s >= params['timeout_s']:
+                raise _StageEnd(Outcome.TIMEOUT, f'timeout after {stage_time_s:.2f} s')
+            reference = pattern.advance(dt_s)
+            if pattern.presses:
+                reference = reference + admittance.update(wrench, force_ref_n, dt_s)
+            self._command(start, reference)
+            self._step()
+            stage_time_s += dt_s
+            self._time_s += dt_s
+
+    def _supervise(self, wrench, params):
+        force_n = float(np.linalg.norm(wrench[:3]))
+        torque_nm = float(np.linalg.norm(wrench[3:]))
+        self._forces_n.append(float(wrench[2]))
+        if force_n > params['force_limit_n']:
+            raise _StageEnd(Outcome.FORCE_LIMIT, f'force {force_n:.1f} N exceeds the limit '
+                                                 f'{params["force_limit_n"]:g} N')
+        if torque_nm > params['torque_limit_nm']:
+            raise _StageEnd(Outcome.FORCE_LIMIT, f'torque {torque_nm:.2f} N·m exceeds the '
+                                                 f'limit {params["torque_limit_nm"]:g} N·m')
+
+    def _command(self, start, reference):
+        """Send the arm to the start pose displaced by ``reference`` (tool frame)."""
+        c, s = np.cos(reference[3]), np.sin(reference[3])
+        target = start.copy()
+        target[:3, 3] = start[:3, 3] + start[:3, :3] @ reference[:3]
+        target[:3, :3] = start[:3, :3] @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        joints = self.robot.inverse_kinematics(target, self._joints_rad)
+        robot = self.robot
+        outside = np.flatnonzero((joints < robot.lower_rad) | (joints > robot.upper_rad))
+        if outside.size:
+            k = int(outside[0])
+            raise _StageEnd(Outcome.ERROR, f'{robot.joint_names[k]} target {joints[k]:.3f} rad '
+                                           f'outside [{robot.lower_rad[k]:.3f}, '
+                                           f'{robot.upper_rad[k]:.3f}]')
+        robot.command(joints)
+        self._joints_rad = joints
+        self._target = target
+
+    def _state(self, wrench):
+        positions, velocities = self.robot.joint_state()
+        return CellState(self._time_s, tuple(float(v) for v in wrench), self.robot.joint_names,
+                         tuple(positions), tuple(velocities))

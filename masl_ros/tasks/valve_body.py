@@ -1,0 +1,102 @@
+"""The transmission valve body: a plug into one of three receptor holes by spiral search."""
+
+import numpy as np
+import pybullet
+
+from masl_ros.sim.fixtures import holed_plate
+from masl_ros.tasks.base import register_task, Task, tool_down_pose
+
+
+@register_task
+class ValveBody(Task):
+    """Three chamfered receptor holes in a row; the plug starts above one of them.
+
+    Start uncertainty: a lateral offset uniform in [-offset_range_m, offset_range_m]
+    on world x and y, added to ``nominal_offset_xy_m``. Assembled when the plug tip
+    is at least ``insertion_depth_m`` below the top and inside the target hole.
+    """
+
+    name = 'valve_body'
+    tool_file = 'tool_valve_plug.urdf.xml'
+
+    def __init__(self, plug_diameter_m=0.012, clearance_m=0.001, chamfer_m=0.001,
+                 hole_depth_m=0.02, hole_pitch_m=0.05, target_hole=1,
+                 body_position=(0.5, 0.0, 0.2), approach_gap_m=0.001, offset_range_m=0.003,
+                 nominal_offset_xy_m=(0.0, 0.0), insertion_depth_m=0.003,
+                 contact_stiffness_n_m=3e4, friction=0.3, collision_margin_m=1e-4):
+        if clearance_m <= 0 or plug_diameter_m <= 0:
+            raise ValueError(f'plug_diameter_m={plug_diameter_m} and clearance_m='
+                             f'{clearance_m} must be > 0')
+        if target_hole not in (0, 1, 2):
+            raise ValueError(f'target_hole={target_hole!r}; allowed 0, 1, 2')
+        if offset_range_m < 0:
+            raise ValueError(f'offset_range_m={offset_range_m} must be >= 0')
+        self.plug_radius_m = plug_diameter_m / 2.0
+        self.hole_radius_m = self.plug_radius_m + clearance_m / 2.0
+        self.chamfer_m = chamfer_m
+        self.hole_depth_m = hole_depth_m
+        self.hole_pitch_m = hole_pitch_m
+        self.target_hole = target_hole
+        self.body_position = np.asarray(body_position, dtype=float)
+        self.approach_gap_m = approach_gap_m
+        self.offset_range_m = offset_range_m
+        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
+        self.insertion_depth_m = insertion_depth_m
+        self.contact_stiffness_n_m = contact_stiffness_n_m
+        self.friction = friction
+        self.collision_margin_m = collision_margin_m
+        self.plug_length_m = 0.04
+
+    def tool_substitutions(self):
+        """Return the plug dimensions for the tool fragment."""
+        return {'PLUG_RADIUS': self.plug_radius_m, 'PLUG_LENGTH': self.plug_length_m,
+                'PLUG_CENTRE': self.plug_length_m / 2.0}
+
+    def contact_links(self):
+        """Only the plug touches the body."""
+        return ['plug']
+
+    def hole_centre(self, hole):
+        """Return the world (x, y) of receptor hole ``hole`` (0, 1, 2)."""
+        return self.body_position[:2] + np.array([(hole - 1) * self.hole_pitch_m, 0.0])
+
+    @property
+    def top_z(self):
+        """World height of the valve body's top face."""
+        return self.body_position[2] + self.hole_depth_m
+
+    def build(self, client, robot):
+        """Create the body (16-sector holes, 45 degree chamfers) and soft plug contact."""
+        centres = [(k - 1) * self.hole_pitch_m for k in range(3)]
+        self.bodies = holed_plate(client, self.body_position, [(x, 0.0) for x in centres],
+                                  self.hole_radius_m, self.hole_pitch_m / 2.0,
+                                  self.hole_depth_m, self.chamfer_m, self.collision_margin_m)
+        damping = 2.0 * np.sqrt(self.contact_stiffness_n_m * 0.2)
+        pybullet.changeDynamics(robot.body, robot.link('plug'),
+                                contactStiffness=self.contact_stiffness_n_m,
+                                contactDamping=damping, lateralFriction=self.friction,
+                                physicsClientId=client)
+        for body in self.bodies:
+            pybullet.changeDynamics(body, -1, lateralFriction=1.0, physicsClientId=client)
+
+    def home_pose(self):
+        """Plug tip ``approach_gap_m`` above the centre of the target hole."""
+        return tool_down_pose([*self.hole_centre(self.target_hole),
+                               self.top_z + self.approach_gap_m])
+
+    def start_pose(self, rng):
+        """Home pose shifted by the nominal offset plus the random lateral offset."""
+        pose = self.home_pose()
+        offset = self.nominal_offset_xy_m + rng.uniform(-self.offset_range_m,
+                                                        self.offset_range_m, size=2)
+        pose[:2, 3] += offset
+        return pose
+
+    def is_assembled(self, client, robot):
+        """Plug tip inside the target hole and at least the insertion depth down."""
+        tip, _ = robot.tcp_pose()
+        depth_m = self.top_z - tip[2]
+        lateral_m = np.linalg.norm(tip[:2] - self.hole_centre(self.target_hole))
+        assembled = depth_m >= self.insertion_depth_m and lateral_m < self.hole_radius_m
+        return assembled, f'plug tip {depth_m * 1e3:.2f} mm deep, {lateral_m * 1e3:.2f} mm ' \
+                          f'off the hole axis'
