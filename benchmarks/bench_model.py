@@ -1,4 +1,5 @@
-"""Time the assistive model: predict 1000 x 60, fit on 5000 samples, quality on 2 and 4 axes.
+"""
+Time the assistive model: predict 1000 x 60, fit on 5000 samples, quality on 2 and 4 axes.
 
 Run: ``.venv/bin/python benchmarks/bench_model.py [--threads N] [--solver S]``. Each timing is
 the median of a few repeats; numbers on a shared machine are noisy.

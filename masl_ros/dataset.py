@@ -7,7 +7,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class TrainingSet:
-    """Per-sequence statistics of the repeated attempts (method.md §4-5).
+    """
+    Per-sequence statistics of the repeated attempts (method.md §4-5).
 
     Row ``i`` describes one distinct gene sequence ``genes[i]``: ``mean[i]``
     is the mean performance over its ``count[i]`` repeats (``y_bar_i``) and
@@ -34,7 +35,8 @@ class TrainingSet:
 
 
 def group_repeats(genes, performance, ddof=1) -> TrainingSet:
-    """Group attempts by identical gene sequence into means, deviations and counts.
+    """
+    Group attempts by identical gene sequence into means, deviations and counts.
 
     ``genes`` is ``(n_attempts, n_genes)``, ``performance`` ``(n_attempts,)``
     in whatever units the model is to predict (e.g. the GA score of Eq. 3,

@@ -70,7 +70,8 @@ def _seed(random_state):
 
 
 class PerformanceModel(RegressorMixin, BaseEstimator):
-    """Feed-forward network from a gene vector (all stages) to performance (method.md §4).
+    """
+    Feed-forward network from a gene vector (all stages) to performance (method.md §4).
 
     Inputs are normalised to [-1, 1] by the gene bounds ``lo``/``hi``, the
     target to [-1, 1] by its training range; predictions are mapped back to

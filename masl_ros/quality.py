@@ -1,4 +1,5 @@
-"""How good the assistive model is: fitness, horizontal, frequency score and Q (method.md §5).
+"""
+How good the assistive model is: fitness, horizontal, frequency score and Q (method.md §5).
 
 All metrics are in the units of the performance the model predicts. The
 sigmoid forms of Eqs. (6), (8) and (10) are evaluated through the identity
@@ -87,7 +88,8 @@ def horizontal_score(delta, sigma_n):
 
 
 def running_average(grid, half_width=DEFAULT_HALF_WIDTH):
-    """Low-pass an N-D grid of samples by a separable running average.
+    """
+    Low-pass an N-D grid of samples by a separable running average.
 
     Along each axis in turn, sample ``j`` of ``n`` becomes the mean of the
     samples ``j - w .. j + w`` with ``w = min(half_width, j, n - 1 - j)``: the
@@ -124,7 +126,7 @@ def frequency_score(sigma_n, e_s):
 
 
 def grid_axis(grid_step=DEFAULT_GRID_STEP):
-    """The normalised coordinates ``-1, -1 + h, ...`` up to 1 (inclusive when h divides 2)."""
+    """Return the normalised grid ``-1, -1 + h, ...`` up to 1 (inclusive when h divides 2)."""
     if not (0 < grid_step <= 2):
         raise ValueError(f'grid_step must be in (0, 2] normalised units, got {grid_step!r}')
     n = int(math.floor(2 / grid_step + 1e-9)) + 1
@@ -142,7 +144,8 @@ def surface_slices(n_axes, n_points, max_grid_points=DEFAULT_MAX_GRID_POINTS):
 
 def sample_surface(predict, lo, hi, mutable, reference, grid_step=DEFAULT_GRID_STEP,
                    max_grid_points=DEFAULT_MAX_GRID_POINTS):
-    """Evaluate the model on grids over the mutable axes, other genes held at ``reference``.
+    """
+    Evaluate the model on grids over the mutable axes, other genes held at ``reference``.
 
     Returns ``(grids, sampling)``: a list of arrays, one per slice, each with
     one dimension per axis it spans, and a sentence describing the design.
@@ -176,7 +179,8 @@ def sample_surface(predict, lo, hi, mutable, reference, grid_step=DEFAULT_GRID_S
 def assess_quality(predict, samples: TrainingSet, lo, hi, mutable, reference,
                    grid_step=DEFAULT_GRID_STEP, half_width=DEFAULT_HALF_WIDTH,
                    max_grid_points=DEFAULT_MAX_GRID_POINTS) -> ModelQuality:
-    """Compute Eqs. (4)-(11) for a model ``predict(genes) -> performance``.
+    """
+    Compute Eqs. (4)-(11) for a model ``predict(genes) -> performance``.
 
     ``samples`` are the training sequences with their per-sequence mean and
     standard deviation (from :func:`masl_ros.dataset.group_repeats`);

@@ -17,7 +17,7 @@ REFERENCE = from_unit(np.zeros(4), LO, HI)
 
 
 def surface(f):
-    """A model ``predict(genes)`` whose output is ``f(u)`` of the normalised genes ``u``."""
+    """Make a model ``predict(genes)`` whose output is ``f(u)`` of the normalised genes ``u``."""
     return lambda genes: f(to_unit(np.asarray(genes, dtype=float), LO, HI))
 
 
