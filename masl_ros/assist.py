@@ -1,4 +1,5 @@
-"""Pluggable child-selection strategies: unassisted, model-ranked and quality-gated.
+"""
+Pluggable child-selection strategies: unassisted, model-ranked and quality-gated.
 
 A strategy is asked at the start of each generation, once per clan, for that clan's
 ``K`` children. Its randomness comes from the generator the GA passes in. A model that
@@ -93,7 +94,8 @@ class Unassisted(ChildStrategy):
 
 
 class ModelRanked(ChildStrategy):
-    """The paper's assisted GA: ``candidate_pool`` Eq. (1) children, keep the top ``K``.
+    """
+    The paper's assisted GA: ``candidate_pool`` Eq. (1) children, keep the top ``K``.
 
     ``predict_scores(candidates: ndarray[n, L]) -> ndarray[n]`` returns predicted Eq. (3)
     scores (higher is better).
@@ -122,7 +124,8 @@ class ModelRanked(ChildStrategy):
 
 
 class QualityGated(ChildStrategy):
-    """Beyond the paper: the model gets a share of the ``K`` slots that grows with its Q.
+    """
+    Beyond the paper: the model gets a share of the ``K`` slots that grows with its Q.
 
     Share function: ``n_model = min(K - min_random, floor(Q * K + 1/2))`` with
     ``Q = quality()`` clipped to [0, 1]; so Q = 0 is the unassisted GA, Q = 1 the paper's
@@ -143,7 +146,7 @@ class QualityGated(ChildStrategy):
         self.min_random = min_random
 
     def model_slots(self, quality: float, n_children: int) -> int:
-        """The share function: how many of ``n_children`` slots the model gets at Q."""
+        """Return the share function: how many of ``n_children`` slots the model gets at Q."""
         q = min(max(float(quality), 0.0), 1.0)
         return max(0, min(n_children - self.min_random, math.floor(q * n_children + 0.5)))
 

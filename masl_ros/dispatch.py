@@ -1,4 +1,5 @@
-"""Attempt bookkeeping for a driver: free/busy cells, sends, time-outs and result matching.
+"""
+Attempt bookkeeping for a driver: free/busy cells, sends, time-outs and result matching.
 
 No ROS and no clock of its own: the caller passes monotonic seconds, so behaviour is
 deterministic. Each cell runs one attempt at a time.
@@ -42,7 +43,8 @@ class Receipt:
 
 
 class Dispatcher:
-    """Assigns submitted attempts (anything with a ``.key``) to free cells and matches results.
+    """
+    Assigns submitted attempts (anything with a ``.key``) to free cells and matches results.
 
     An attempt with no result ``timeout_s`` after it was sent is sent again, to another
     free cell if there is one, else to the same. The first result of an attempt counts,
@@ -60,7 +62,7 @@ class Dispatcher:
         self._n_sends = {}        # key -> sends so far
         self._current = {}        # key -> cell id of its latest send
         self._done = set()
-        self.counts = {status: 0 for status in ResultStatus}
+        self.counts = dict.fromkeys(ResultStatus, 0)
         for cell_id in cell_ids:
             self.add_cell(cell_id)
 
@@ -77,12 +79,12 @@ class Dispatcher:
 
     @property
     def cells(self) -> dict:
-        """Cell id -> whether it is busy."""
+        """Map each cell id to whether it is busy."""
         return {cell_id: send is not None for cell_id, send in self._cells.items()}
 
     @property
     def n_open(self) -> int:
-        """Submitted attempts still without a result."""
+        """Count submitted attempts still without a result."""
         return len(self._open)
 
     def submit(self, attempts) -> None:
@@ -95,7 +97,11 @@ class Dispatcher:
                 self._queue.append(key)
 
     def assign(self, now_s: float) -> list:
-        """Re-queue timed-out sends, then pair queued attempts with free cells; return the sends."""
+        """
+        Pair queued attempts with free cells; return the sends.
+
+        Sends that timed out by ``now_s`` are queued again first.
+        """
         self._expire(now_s)
         sends = []
         while self._queue:
@@ -112,7 +118,11 @@ class Dispatcher:
         return sends
 
     def receive(self, key, cell_id: str) -> Receipt:
-        """Match a result by ``(run_id, trial_id, repeat)``; a cell reporting its own attempt is freed."""
+        """
+        Match a result by ``(run_id, trial_id, repeat)``.
+
+        A cell that reports the attempt it was sent becomes free.
+        """
         key = tuple(key)
         send = self._cells.get(cell_id)
         if send is not None and send[0] == key:

@@ -1,4 +1,5 @@
-"""The clan GA of method.md section 3, ask/tell shaped for an event-driven driver.
+"""
+The clan GA of method.md section 3, ask/tell shaped for an event-driven driver.
 
 All random draws of a generation happen when it starts (one generator per generation
 and clan, derived from the run seed), and selection happens only when the generation's
@@ -68,7 +69,7 @@ class Trial:
 
     @property
     def role(self) -> str:
-        """``'parent'`` or ``'child'``."""
+        """Return ``'parent'`` or ``'child'``."""
         return PARENT if self.member == 0 else CHILD
 
 
@@ -83,23 +84,24 @@ class Attempt:
 
     @property
     def key(self) -> AttemptKey:
-        """``(run_id, trial_id, repeat)``."""
+        """Return ``(run_id, trial_id, repeat)``."""
         return AttemptKey(self.run_id, self.trial.trial_id, self.repeat)
 
     @property
     def trial_id(self) -> str:
-        """The trial id."""
+        """Return the trial id."""
         return self.trial.trial_id
 
     @property
     def genes(self) -> np.ndarray:
-        """The gene vector to evaluate."""
+        """Return the gene vector to evaluate."""
         return self.trial.genes
 
 
 @dataclass(frozen=True, eq=False)
 class ClanSummary:
-    """One clan's generation: how its parent did, who won, and the next sigma.
+    """
+    One clan's generation: how its parent did, who won, and the next sigma.
 
     Mean times count a failed attempt as ``t_max_s`` (it did not assemble in time).
     """
@@ -118,7 +120,7 @@ class ClanSummary:
     note: str
 
     def to_dict(self) -> dict:
-        """Plain JSON-able values."""
+        """Return plain JSON-able values."""
         return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
                 for k, v in self.__dict__.items()}
 
@@ -132,16 +134,17 @@ class GenerationSummary:
 
     @property
     def best_clan(self) -> ClanSummary:
-        """The clan whose winner has the highest mean score (lowest index on ties)."""
+        """Return the clan whose winner has the highest mean score (lowest index on ties)."""
         return max(self.clans, key=lambda c: (c.best_mean_score, -c.clan))
 
     def to_dict(self) -> dict:
-        """Plain JSON-able values."""
+        """Return plain JSON-able values."""
         return {'generation': self.generation, 'clans': [c.to_dict() for c in self.clans]}
 
 
 class ClanGA:
-    """``n_clans`` independent clans evolved from one grandparent; feed it with ``tell``.
+    """
+    ``n_clans`` independent clans evolved from one grandparent; feed it with ``tell``.
 
     ``planned`` maps trial ids to stored ``Trial``s (from ``TrialStore.load_plan``): a
     generation found there is taken as stored instead of drawn again, so a resumed run
@@ -163,43 +166,44 @@ class ClanGA:
 
     @property
     def done(self) -> bool:
-        """Whether every generation is complete."""
+        """Tell whether every generation is complete."""
         return self.generation >= self.config.n_generations
 
     @property
     def parents(self) -> np.ndarray:
-        """Current parent of each clan, shape (n_clans, n_genes)."""
+        """Return the current parent of each clan, shape (n_clans, n_genes)."""
         return self._parents.copy()
 
     @property
     def sigmas(self) -> np.ndarray:
-        """Current mutation spread of each clan, shape (n_clans, n_genes)."""
+        """Return the current mutation spread of each clan, shape (n_clans, n_genes)."""
         return self._sigmas.copy()
 
     @property
     def best_genes(self) -> np.ndarray:
-        """Winner of the best clan of the last completed generation (grandparent before)."""
+        """Return the best clan's winner of the last generation (before any: grandparent)."""
         if not self.history:
             return self.config.grandparent.copy()
         return self.history[-1].best_clan.best_genes.copy()
 
     @property
     def plan(self) -> tuple:
-        """The current generation's trials (empty when done); save it before dispatching."""
+        """Return the current generation's trials (empty when done); save it before dispatching."""
         return self._plan
 
     def attempts(self) -> list:
-        """All attempts of the current generation, ordered by clan, member, repeat."""
+        """Return all attempts of the current generation, ordered by clan, member, repeat."""
         return [Attempt(self.run_id, trial, r, attempt_seed(
                     self.config.seed, trial.generation, trial.clan, trial.member, r))
                 for trial in self._plan for r in range(self.config.n_repeats)]
 
     def pending_attempts(self) -> list:
-        """Attempts of the current generation that have no result yet."""
+        """Return the attempts of the current generation that have no result yet."""
         return [a for a in self.attempts() if not self._told[self._index(a.key)]]
 
     def tell(self, key: AttemptKey, result):
-        """Record one attempt's result; return the GenerationSummary it completed, else None.
+        """
+        Record one attempt's result; return the GenerationSummary it completed, else None.
 
         Raises ValueError for an attempt that is not an open attempt of the current
         generation (unknown, already told, or of another run or generation).
@@ -220,7 +224,8 @@ class ClanGA:
         return summary
 
     def replay(self, stored) -> int:
-        """Tell stored attempts (anything with ``.key`` and ``.result``) in generation order.
+        """
+        Tell stored attempts (anything with ``.key`` and ``.result``) in generation order.
 
         Returns how many were told. Used on resume, with the store's attempts of this run.
         """

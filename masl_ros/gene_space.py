@@ -70,16 +70,17 @@ class GeneSpace:
 
     @property
     def n_genes(self) -> int:
-        """Length of a gene vector."""
+        """Return the length of a gene vector."""
         return len(self.lo)
 
     def contains(self, genes) -> bool:
-        """Whether every element of ``genes`` lies in its range."""
+        """Tell whether every element of ``genes`` lies in its range."""
         genes = np.asarray(genes, dtype=float)
         return bool(np.all((genes >= self.lo) & (genes <= self.hi)))
 
     def mutate(self, parent, sigma, n_children: int, rng: np.random.Generator) -> np.ndarray:
-        """Make ``n_children`` children of ``parent`` by Eq. (1); returns shape (n, n_genes).
+        """
+        Make ``n_children`` children of ``parent`` by Eq. (1); returns shape (n, n_genes).
 
         ``c = p + N(0, diag(sigma^2))`` on mutable elements only; immutable elements are
         copied from the parent. Each element is then held inside its range by clipping to
@@ -93,7 +94,8 @@ class GeneSpace:
 
 @dataclass(frozen=True, eq=False)
 class GAConfig:
-    """Every number of a clan-GA run, checked at construction.
+    """
+    Every number of a clan-GA run, checked at construction.
 
     Construction raises one ``ConfigError`` naming every problem (bounds with lo > hi,
     sigma larger than its range, grandparent outside its bounds, zero clans, vectors of
@@ -140,21 +142,21 @@ class GAConfig:
 
     @property
     def space(self) -> GeneSpace:
-        """The gene space (bounds and mutable mask)."""
+        """Return bounds and mutable mask as a GeneSpace."""
         return GeneSpace(self.lo, self.hi, self.mutable)
 
     @property
     def scoring(self) -> Scoring:
-        """The Eq. (3) score of this run."""
+        """Return the Eq. (3) score of this run."""
         return Scoring(self.beta, self.t_max_s, self.f_max_n)
 
     @property
     def n_attempts(self) -> int:
-        """Attempts of the whole run: ``n_clans x (K + 1) x R x generations``."""
+        """Count the attempts of the whole run: ``n_clans x (K + 1) x R x generations``."""
         return self.n_clans * (self.n_children + 1) * self.n_repeats * self.n_generations
 
     def to_dict(self) -> dict:
-        """Plain JSON-able values (lists for vectors), e.g. for the trial store."""
+        """Return plain JSON-able values (lists for vectors), e.g. for the trial store."""
         out = {}
         for f in fields(self):
             value = getattr(self, f.name)

@@ -1,4 +1,5 @@
-"""A synchronous run loop (GA + trial store + an evaluate callable), resumable from the store.
+"""
+A synchronous run loop (GA + trial store + an evaluate callable), resumable from the store.
 
 It is the direct-core baseline of the benchmarks and the reference for resume semantics:
 a ROS driver does the same steps, only with results arriving as events.
@@ -21,12 +22,13 @@ class RunOutcome:
 
 
 def run_config(config, strategy) -> dict:
-    """The JSON a run is stored and recognised by: GA parameters and assist strategy."""
+    """Return the JSON a run is stored and recognised by: GA parameters and assist strategy."""
     return {'ga': config.to_dict(), 'assist': strategy.describe()}
 
 
 def resume_ga(store, run_id: str, config, strategy=None, task: str = '') -> tuple:
-    """Open (or re-open) a run in the store and rebuild its GA from what was committed.
+    """
+    Open (or re-open) a run in the store and rebuild its GA from what was committed.
 
     Returns ``(ga, n_replayed)``. Raises RunConfigMismatch when ``run_id`` was stored with
     another config, strategy or task.
@@ -39,7 +41,8 @@ def resume_ga(store, run_id: str, config, strategy=None, task: str = '') -> tupl
 
 def run(store, run_id: str, config, evaluate, strategy=None, task: str = '',
         cell_id: str = 'direct', on_generation=None) -> RunOutcome:
-    """Run (or resume) ``run_id`` to the end, calling ``evaluate(attempt) -> AttemptResult``.
+    """
+    Run (or resume) ``run_id`` to the end, calling ``evaluate(attempt) -> AttemptResult``.
 
     Each result is committed to ``store`` before the GA is told; ``on_generation`` is
     called with each GenerationSummary completed by a new result.

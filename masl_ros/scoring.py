@@ -27,7 +27,8 @@ def score_problems(beta: float, t_max_s: float, f_max_n: float) -> list:
 
 @dataclass(frozen=True)
 class Scoring:
-    """Eq. (3): ``S = beta (1 - t / t_max) + (1 - beta) (1 - f / f_max)``, clipped to [0, 1].
+    """
+    Eq. (3): ``S = beta (1 - t / t_max) + (1 - beta) (1 - f / f_max)``, clipped to [0, 1].
 
     A failed or invalid attempt scores 0. ``beta = 1`` switches the force term off.
     """

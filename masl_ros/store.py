@@ -1,4 +1,5 @@
-"""The durable trial store: every attempt of every run in one SQLite file (WAL mode).
+"""
+The durable trial store: every attempt of every run in one SQLite file (WAL mode).
 
 An attempt is committed before it counts towards a GA decision; inserts are idempotent
 on (run_id, trial_id, repeat). The schema is documented in ``docs/store.md``.
@@ -16,7 +17,7 @@ from masl_ros.ga import Attempt, AttemptKey, Trial
 from masl_ros.trial import AttemptResult, Outcome
 
 SCHEMA_VERSION = 1
-_SCHEMA = '''
+_SCHEMA = """
 CREATE TABLE IF NOT EXISTS runs (
     run_id      TEXT PRIMARY KEY,
     task        TEXT NOT NULL,
@@ -60,7 +61,7 @@ CREATE TABLE IF NOT EXISTS attempts (
     PRIMARY KEY (run_id, trial_id, repeat)
 );
 CREATE INDEX IF NOT EXISTS attempts_by_generation ON attempts (run_id, generation);
-'''
+"""
 _ATTEMPT_COLUMNS = ('run_id, trial_id, repeat, generation, clan, member, role, origin, '
                     'genes_json, seed, cell_id, outcome, outcome_name, time_s, mean_force_n, '
                     'peak_force_n, stages_completed, detail, score, sent_at, received_at')
@@ -83,7 +84,7 @@ class StoredAttempt:
 
     @property
     def key(self) -> AttemptKey:
-        """``(run_id, trial_id, repeat)``."""
+        """Return ``(run_id, trial_id, repeat)``."""
         return self.attempt.key
 
 
@@ -119,7 +120,8 @@ def _genes_json(genes) -> str:
 
 
 class TrialStore:
-    """SQLite trial store; safe to share between threads of one process.
+    """
+    SQLite trial store; safe to share between threads of one process.
 
     ``synchronous='FULL'`` also survives power loss; ``'NORMAL'`` (faster) survives a
     killed process, which is all a resume needs.
@@ -153,7 +155,8 @@ class TrialStore:
         self.close()
 
     def open_run(self, run_id: str, config: dict, task: str = '') -> bool:
-        """Register a run, or check a resumed one; True when the run is new.
+        """
+        Register a run, or check a resumed one; True when the run is new.
 
         Raises RunConfigMismatch naming every difference when ``run_id`` exists with a
         different config or task.
@@ -202,7 +205,8 @@ class TrialStore:
 
     def record(self, attempt: Attempt, result: AttemptResult, score: float,
                cell_id: str = '', sent_at: float = None, received_at: float = None) -> bool:
-        """Commit one attempt; True when it is new, False for a duplicate (kept once).
+        """
+        Commit one attempt; True when it is new, False for a duplicate (kept once).
 
         Timestamps are Unix seconds; ``received_at`` defaults to now.
         """
@@ -220,13 +224,13 @@ class TrialStore:
             return cursor.rowcount == 1
 
     def count(self, run_id: str) -> int:
-        """Number of committed attempts of ``run_id``."""
+        """Count the committed attempts of ``run_id``."""
         with self._lock:
             return self._db.execute('SELECT COUNT(*) FROM attempts WHERE run_id = ?',
                                     (run_id,)).fetchone()[0]
 
     def attempts(self, run_id: str) -> list:
-        """Every committed attempt of ``run_id`` (for resume), in commit order."""
+        """Return every committed attempt of ``run_id`` (for resume), in commit order."""
         with self._lock:
             rows = self._db.execute(
                 f'SELECT {_ATTEMPT_COLUMNS} FROM attempts WHERE run_id = ? ORDER BY rowid',
@@ -234,7 +238,7 @@ class TrialStore:
         return [_stored_attempt(r) for r in rows]
 
     def dataset(self, run_id: str = None, task: str = None) -> TrialData:
-        """Attempts of one run, of every run of one task, or (both None) of all runs."""
+        """Return the attempts of one run, of every run of one task, or (both None) of all runs."""
         query = ('SELECT a.run_id, a.trial_id, a.repeat, a.genes_json, a.outcome, a.time_s, '
                  'a.mean_force_n, a.score FROM attempts a JOIN runs r USING (run_id)')
         clauses, args = [], []

@@ -15,7 +15,7 @@ GOAL = np.array([0.5, -0.5, 0.5])
 
 
 def closeness(candidates):
-    """A perfect model of a bowl around GOAL: higher is better."""
+    """Score candidates like a perfect model of a bowl around GOAL (higher is better)."""
     return -np.sum((candidates - GOAL) ** 2, axis=1)
 
 

@@ -25,8 +25,8 @@ def test_attempts_go_to_free_cells_only_and_the_rest_wait():
     dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
     dispatcher.submit(jobs(3))
     sends = dispatcher.assign(now_s=0.0)
-    assert [(s.cell_id, s.attempt.trial_id) for s in sends] == [('a', 'g0-c0-m0'),
-                                                                 ('b', 'g0-c0-m1')]
+    assert [(s.cell_id, s.attempt.trial_id) for s in sends] == [
+        ('a', 'g0-c0-m0'), ('b', 'g0-c0-m1')]
     assert dispatcher.cells == {'a': True, 'b': True}
     assert dispatcher.assign(now_s=1.0) == []
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from masl_ros.ga import (AttemptKey, attempt_seed, ClanGA, parse_trial_id, trial_id_of)
+from masl_ros.ga import attempt_seed, AttemptKey, ClanGA, parse_trial_id, trial_id_of
 from masl_ros.gene_space import GAConfig
 from masl_ros.trial import AttemptResult, Outcome
 
@@ -11,16 +11,16 @@ TARGET = np.array([0.3, -0.2, 0.0])
 
 
 def config(**overrides):
-    values = dict(lo=[-1.0, -1.0, 0.0], hi=[1.0, 1.0, 0.0], mutable=[True, True, False],
-                  sigma0=[0.3, 0.3, 0.0], grandparent=[-0.5, 0.5, 0.0], n_clans=3,
-                  n_children=4, n_repeats=2, n_generations=5, lambda_s=1.0, lambda_f=0.8,
-                  beta=1.0, t_max_s=10.0, f_max_n=50.0, seed=11)
+    values = {'lo': [-1.0, -1.0, 0.0], 'hi': [1.0, 1.0, 0.0], 'mutable': [True, True, False],
+              'sigma0': [0.3, 0.3, 0.0], 'grandparent': [-0.5, 0.5, 0.0], 'n_clans': 3,
+              'n_children': 4, 'n_repeats': 2, 'n_generations': 5, 'lambda_s': 1.0,
+              'lambda_f': 0.8, 'beta': 1.0, 't_max_s': 10.0, 'f_max_n': 50.0, 'seed': 11}
     values.update(overrides)
     return GAConfig(**values)
 
 
 def bowl(attempt):
-    """A noisy bowl around TARGET: time grows with distance; noise fixed by the seed."""
+    """Evaluate a noisy bowl around TARGET: time grows with distance; noise fixed by the seed."""
     noise = np.random.default_rng(attempt.seed).normal(0.0, 0.05)
     time_s = 1.0 + 4.0 * float(np.sum((attempt.genes - TARGET) ** 2)) + noise
     return AttemptResult(Outcome.SUCCESS, time_s=time_s)
@@ -39,7 +39,8 @@ def run_to_end(ga, evaluate=bowl, order=None):
 def fixed_times(times_by_member):
     """Evaluate every clan's member m with repeat times ``times_by_member[m]``."""
     def evaluate(attempt):
-        return AttemptResult(Outcome.SUCCESS, times_by_member[attempt.trial.member][attempt.repeat])
+        times_s = times_by_member[attempt.trial.member]
+        return AttemptResult(Outcome.SUCCESS, times_s[attempt.repeat])
     return evaluate
 
 

@@ -7,9 +7,9 @@ from masl_ros.gene_space import ConfigError, GAConfig, GeneSpace
 
 
 def valid(**overrides):
-    values = dict(lo=[0.0, -1.0, 2.0], hi=[1.0, 1.0, 2.0], mutable=[True, True, False],
-                  sigma0=[0.2, 0.5, 0.0], grandparent=[0.5, 0.0, 2.0],
-                  n_clans=2, n_children=3, n_repeats=2, n_generations=2)
+    values = {'lo': [0.0, -1.0, 2.0], 'hi': [1.0, 1.0, 2.0], 'mutable': [True, True, False],
+              'sigma0': [0.2, 0.5, 0.0], 'grandparent': [0.5, 0.0, 2.0],
+              'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 2}
     values.update(overrides)
     return values
 

@@ -139,7 +139,7 @@ def test_pandas_reads_the_attempts_table(store):
     assert list(frame.outcome_name) == ['SUCCESS'] * 3
 
 
-WRITER = textwrap.dedent('''
+WRITER = textwrap.dedent("""
     import sys
     from masl_ros.ga import ClanGA
     from masl_ros.gene_space import GAConfig
@@ -153,7 +153,7 @@ WRITER = textwrap.dedent('''
         store.record(attempt, AttemptResult(Outcome.SUCCESS, 1.0), 0.9)
         print(attempt.trial_id, attempt.repeat, flush=True)
     input()
-''')
+""")
 
 
 def test_attempts_committed_before_a_kill_9_are_all_there(tmp_path):
