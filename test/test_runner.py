@@ -5,6 +5,7 @@ import pytest
 
 from masl_ros.assist import ModelRanked
 from masl_ros.gene_space import GAConfig
+from masl_ros.plots import best_clan_time_s, plot_learning_curves
 from masl_ros.runner import run
 from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.trial import AttemptResult, Outcome
@@ -111,3 +112,14 @@ def test_an_assisted_run_resumes_the_children_it_had_stored_even_if_the_model_ch
                     if a.attempt.trial.generation == 1}
     for trial_id, genes in generation_1.items():
         np.testing.assert_array_equal(genes, stored[trial_id].genes)
+
+
+def test_a_runs_history_gives_a_learning_curve_png(store, tmp_path):
+    history = run(store, 'run', CONFIG, Bowl()).ga.history
+    times_s = best_clan_time_s(history)
+    assert times_s.shape == (5,)
+    assert times_s[0] == history[0].best_clan.best_mean_time_s
+    path = plot_learning_curves({'unassisted': times_s, 'seeds': [times_s, times_s + 0.1]},
+                                tmp_path / 'curve.png', reference_time_s=2.0)
+    with open(path, 'rb') as png:
+        assert png.read(8) == b'\x89PNG\r\n\x1a\n'

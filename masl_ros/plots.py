@@ -1,0 +1,44 @@
+"""Learning-curve PNGs (expected time of the best clan per generation), drawn headless with Agg."""
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+import numpy as np
+
+
+def best_clan_time_s(history) -> np.ndarray:
+    """Return the expected time (s) of the best clan's winner for each GenerationSummary."""
+    return np.array([summary.best_clan.best_mean_time_s for summary in history])
+
+
+def plot_learning_curves(curves: dict, path, reference_time_s: float = None,
+                         title: str = '') -> str:
+    """
+    Write a learning-curve PNG to ``path`` and return the path.
+
+    ``curves`` maps a label to the expected time per generation, shape (n_generations,)
+    for one run or (n_seeds, n_generations) for several: then the line is the mean and
+    the band the spread (min to max) across seeds. ``reference_time_s`` (e.g. the
+    grandparent's time) is drawn as a dashed line.
+    """
+    figure = Figure(figsize=(6.4, 4.0), dpi=100)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot()
+    for label, times_s in curves.items():
+        runs = np.atleast_2d(np.asarray(times_s, dtype=float))
+        generations = np.arange(runs.shape[1])
+        mean = runs.mean(axis=0)
+        (line,) = axes.plot(generations, mean, marker='o', markersize=3,
+                            label=f'{label} (n={len(runs)})' if len(runs) > 1 else label)
+        if len(runs) > 1:
+            axes.fill_between(generations, runs.min(axis=0), runs.max(axis=0),
+                              color=line.get_color(), alpha=0.2)
+    if reference_time_s is not None:
+        axes.axhline(reference_time_s, color='gray', linestyle='--', label='reference')
+    axes.set_xlabel('generation')
+    axes.set_ylabel('expected time of the best clan (s)')
+    axes.set_title(title)
+    axes.grid(True, alpha=0.3)
+    axes.legend()
+    figure.tight_layout()
+    figure.savefig(path)
+    return str(path)
