@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from masl_interfaces.msg import GeneSequence, TrialResult
+from masl_interfaces.msg import ClanSummary, GenerationSummary, GeneSequence, TrialResult
 from masl_ros.trial import AttemptResult, Outcome
 
 
@@ -54,3 +54,30 @@ def request_problem(msg: GeneSequence, cell_task: str) -> str:
         return (f'stage_count {msg.stage_count} needs {msg.stage_count * 20} genes '
                 f'(20 per stage), got {len(msg.genes)}')
     return ''
+
+
+def sequence_msg(attempt, task: str, cell_id: str, stamp) -> GeneSequence:
+    """Return the message that asks ``cell_id`` to run one GA attempt."""
+    msg = GeneSequence(run_id=attempt.run_id, trial_id=attempt.trial_id,
+                       repeat_index=attempt.repeat, stage_count=len(attempt.genes) // 20,
+                       cell_id=cell_id, task=task, seed=attempt.seed,
+                       genes=[float(g) for g in attempt.genes])
+    msg.header.stamp = stamp
+    return msg
+
+
+def summary_msg(run_id: str, summary, generations: int, attempts_done: int,
+                attempts_total: int, stamp) -> GenerationSummary:
+    """Return the message of one completed generation (``masl_ros.ga.GenerationSummary``)."""
+    msg = GenerationSummary(run_id=run_id, generation=summary.generation,
+                            generations=generations, attempts_done=attempts_done,
+                            attempts_total=attempts_total)
+    msg.header.stamp = stamp
+    for clan in summary.clans:
+        msg.clans.append(ClanSummary(
+            clan=clan.clan, parent_mean_score=clan.best_mean_score,
+            parent_mean_time_s=clan.best_mean_time_s,
+            parent_success_rate=clan.best_success_rate, child_took_over=clan.child_took_over,
+            sigma=[float(s) for s in clan.sigma_next],
+            parent_genes=[float(g) for g in clan.best_genes], selection=clan.note))
+    return msg

@@ -95,6 +95,7 @@ class ProcessGraph:
         self.env = local_ros_environment(domain_id)
         self.log_dir = log_dir
         self.processes: Dict[str, subprocess.Popen] = {}
+        self._logs = {}
 
     @staticmethod
     def executable(name: str) -> str:
@@ -113,10 +114,14 @@ class ProcessGraph:
             command += ['-p', f'{key}:={_ros_arg(value)}']
         output = subprocess.DEVNULL
         if self.log_dir:
-            output = open(os.path.join(self.log_dir, f'{name}.log'), 'wb')
+            output = self._logs[name] = open(self.log_path(name), 'wb')
         self.processes[name] = subprocess.Popen(
             command, env=self.env, stdout=output, stderr=subprocess.STDOUT)
         return self.processes[name]
+
+    def log_path(self, name: str) -> str:
+        """Return the file that process ``name`` writes its output to."""
+        return os.path.join(self.log_dir, f'{name}.log')
 
     def stop(self, name: str, sig: int = signal.SIGINT, timeout_s: float = 15.0) -> int:
         """Signal process ``name`` (only ever one this graph started) and reap it."""
@@ -128,6 +133,8 @@ class ProcessGraph:
             except subprocess.TimeoutExpired:
                 process.kill()
                 process.wait()
+        if name in self._logs:
+            self._logs.pop(name).close()
         return process.returncode
 
     def close(self) -> None:

@@ -1,0 +1,253 @@
+"""The GA driver (PC side): evolves gene sequences, sends attempts to cells, logs every result."""
+
+import threading
+import time
+
+import numpy as np
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from std_msgs.msg import Float64MultiArray
+
+from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
+from masl_interfaces.srv import GetQuality, Predict
+from masl_ros.assist import ModelRanked, QualityGated, Unassisted
+from masl_ros.dispatch import Dispatcher
+from masl_ros.ga import AttemptKey
+from masl_ros.gene_space import ConfigError, GAConfig
+from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
+from masl_ros.nodes.entry import run
+from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
+from masl_ros.plots import save_learning_curve
+from masl_ros.runner import resume_ga
+from masl_ros.store import RunConfigMismatch, TrialStore
+from masl_ros.studies import valve_body_ga_parameters
+
+LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+AUTO = 'auto'
+_STUDY = valve_body_ga_parameters()
+
+PARAMETERS = (
+    ParamSpec('run_id', 'valve_body', 'Run name; restarting with the same id resumes the run.'),
+    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing).'),
+    ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).'),
+    ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
+    ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower bound of every gene element.'),
+    ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper bound of every gene element.'),
+    ParamSpec('mutable', _STUDY['mutable'].tolist(), 'Which gene elements evolve.'),
+    ParamSpec('sigma0', _STUDY['sigma0'].tolist(), 'Initial mutation spread, Eq. (1).'),
+    ParamSpec('grandparent', _STUDY['grandparent'].tolist(), 'Sequence that seeds the clans.'),
+    ParamSpec('n_clans', 4, 'Independent clans.', minimum=1, maximum=1000),
+    ParamSpec('n_children', 10, 'Children K per clan per generation.', minimum=1, maximum=10000),
+    ParamSpec('n_repeats', 5, 'Attempts R per gene sequence.', minimum=1, maximum=1000),
+    ParamSpec('n_generations', 20, 'Generations to run.', minimum=1, maximum=100000),
+    ParamSpec('lambda_s', 1.0, 'Sigma rate when a child takes over, Eq. (2).', 0.0, 10.0),
+    ParamSpec('lambda_f', 0.85, 'Sigma rate when the parent stays, Eq. (2).', 0.0, 10.0),
+    ParamSpec('beta', 1.0, 'Weight of time against force in the score, Eq. (3).', 0.0, 1.0),
+    ParamSpec('t_max_s', 10.0, 'Time that scores 0, Eq. (3), s.', 1e-3, 1e4),
+    ParamSpec('f_max_n', 50.0, 'Mean force that scores 0, Eq. (3), N.', 1e-3, 1e4),
+    ParamSpec('seed', 0, 'Seed of every random draw of the run.', minimum=0, maximum=2**31 - 1),
+    ParamSpec('attempt_timeout_s', 60.0, 'Send an attempt again after this long without '
+              'a result, wall s.', 0.1, 86400.0),
+    ParamSpec('dispatch_period_s', 0.02, 'How often free cells are given work, s.', 0.001, 10.0),
+    ParamSpec('assist', 'none', 'Child selection from generation warmup_generations on.',
+              choices=('none', 'model_ranked', 'quality_gated')),
+    ParamSpec('warmup_generations', 3, 'Unassisted generations first.', minimum=0,
+              maximum=100000),
+    ParamSpec('candidate_pool', 1000, 'Candidates per clan ranked by the model.', minimum=1,
+              maximum=1000000),
+    ParamSpec('min_random', 0, 'quality_gated: children always left to chance.', minimum=0,
+              maximum=10000),
+    ParamSpec('model_node', '/model', 'Node whose predict and get_quality services rank.'),
+    ParamSpec('model_timeout_s', 10.0, 'Give up on the model after this long, s.', 0.01, 600.0),
+    ParamSpec('learning_curve_png', '', 'Write the learning curve here when done ("" = no).'),
+    ParamSpec('exit_when_done', False, 'Shut the node down when the run is complete.'),
+)
+
+
+class GaDriver(Node):
+    """Feeds the clan GA with results as they arrive; every attempt is committed first."""
+
+    def __init__(self, **kwargs):
+        super().__init__('ga_driver', **kwargs)
+        self.config = p = declare_parameters(self, PARAMETERS)
+        try:
+            self.ga_config = GAConfig(
+                lo=p['gene_lo'], hi=p['gene_hi'], mutable=p['mutable'], sigma0=p['sigma0'],
+                grandparent=p['grandparent'], n_clans=p['n_clans'],
+                n_children=p['n_children'], n_repeats=p['n_repeats'],
+                n_generations=p['n_generations'], lambda_s=p['lambda_s'],
+                lambda_f=p['lambda_f'], beta=p['beta'], t_max_s=p['t_max_s'],
+                f_max_n=p['f_max_n'], seed=p['seed'])
+        except ConfigError as error:
+            raise ParameterError(f'inconsistent GA parameters for {self.get_name()}:\n'
+                                 f'  {error}') from error
+        self._models = ReentrantCallbackGroup()
+        self._predict = self.create_client(Predict, p['model_node'] + '/predict',
+                                           callback_group=self._models)
+        self._quality = self.create_client(GetQuality, p['model_node'] + '/get_quality',
+                                           callback_group=self._models)
+        self.store = TrialStore(p['store_path'])
+        try:
+            self.ga, replayed = resume_ga(self.store, p['run_id'], self.ga_config,
+                                          self._strategy(), p['task'])
+        except RunConfigMismatch as error:
+            self.store.close()
+            raise ParameterError(str(error)) from error
+        self.dispatcher = Dispatcher(timeout_s=p['attempt_timeout_s'])
+        self._sent_at = {}
+        self._cell_topics = {}
+        self._started = time.monotonic()
+        self._done_at_start = replayed
+        self._summaries = self.create_publisher(GenerationSummary, 'generation_summary', LATCHED)
+        self._best = self.create_publisher(Float64MultiArray, 'best_genes', LATCHED)
+        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
+        self.create_timer(p['dispatch_period_s'], self._dispatch)
+        self.create_timer(10.0, self._log_progress)
+        self.get_logger().info(
+            f'run {p["run_id"]!r}: {self.ga_config.n_attempts} attempts planned, {replayed} '
+            f'resumed from {p["store_path"]}, generation {self.ga.generation}')
+        self._publish_best()
+        self._submit_generation()
+
+    def _strategy(self):
+        p = self.config
+        if p['assist'] == 'model_ranked':
+            return ModelRanked(self._predict_scores, p['candidate_pool'],
+                               p['warmup_generations'])
+        if p['assist'] == 'quality_gated':
+            return QualityGated(self._predict_scores, self._model_quality, p['candidate_pool'],
+                                p['warmup_generations'], p['min_random'])
+        return Unassisted()
+
+    def _call(self, client, request):
+        """Call a model service from a GA callback; None when it does not answer in time."""
+        if not client.service_is_ready():
+            raise RuntimeError(f'{client.srv_name} is not on the graph')
+        answered = threading.Event()
+        future = client.call_async(request)
+        future.add_done_callback(lambda _: answered.set())
+        if not answered.wait(self.config['model_timeout_s']):
+            client.remove_pending_request(future)
+            raise TimeoutError(f'{client.srv_name} did not answer within '
+                               f'{self.config["model_timeout_s"]} s')
+        return future.result()
+
+    def _predict_scores(self, candidates: np.ndarray):
+        response = self._call(self._predict, Predict.Request(
+            gene_length=candidates.shape[1], genes=candidates.ravel().tolist()))
+        if not response.success:
+            raise RuntimeError(response.message)
+        return np.asarray(response.scores)
+
+    def _model_quality(self):
+        response = self._call(self._quality, GetQuality.Request(
+            reference_genes=self.ga.best_genes.tolist()))
+        if not response.success:
+            raise RuntimeError(response.message)
+        return response.quality
+
+    def _submit_generation(self) -> None:
+        if self.ga.done:
+            self._finish()
+            return
+        self.store.save_plan(self.config['run_id'], self.ga.plan)
+        self.dispatcher.submit(self.ga.pending_attempts())
+        for trial in self.ga.plan:
+            if trial.note and trial.member == 1:
+                self.get_logger().info(f'generation {trial.generation} clan {trial.clan}: '
+                                       f'{trial.note}')
+
+    def _discover_cells(self) -> None:
+        cells = self.config['cells']
+        if cells == [AUTO]:
+            cells = [ns for name, ns in self.get_node_names_and_namespaces()
+                     if name == 'controller']
+        for namespace in cells:
+            cell_id = namespace.strip('/')
+            if cell_id not in self._cell_topics:
+                topic = '/' + cell_id + '/gene_sequence' if cell_id else '/gene_sequence'
+                self._cell_topics[cell_id] = self.create_publisher(GeneSequence, topic,
+                                                                   TRIAL_QOS)
+            if self._cell_topics[cell_id].get_subscription_count() > 0:
+                self.dispatcher.add_cell(cell_id)
+
+    def _dispatch(self) -> None:
+        if self.ga.done:
+            return
+        self._discover_cells()
+        for send in self.dispatcher.assign(time.monotonic()):
+            if send.n_sends > 1:
+                self.get_logger().warning(f'{send.attempt.key}: no result in time, sending '
+                                          f'again (send {send.n_sends}) to {send.cell_id}')
+            self._sent_at.setdefault(send.attempt.key, time.time())
+            self._cell_topics[send.cell_id].publish(sequence_msg(
+                send.attempt, self.config['task'], send.cell_id,
+                self.get_clock().now().to_msg()))
+
+    def _on_result(self, msg: TrialResult) -> None:
+        if msg.run_id != self.config['run_id']:
+            return
+        key = AttemptKey(msg.run_id, msg.trial_id, msg.repeat_index)
+        try:
+            result = attempt_of(msg)
+        except ValueError as error:
+            self.get_logger().warning(f'dropped malformed result {tuple(key)}: {error}')
+            return
+        receipt = self.dispatcher.receive(key, msg.cell_id)
+        if not receipt.status.counts:
+            self.get_logger().info(f'dropped {receipt.status.value} result {tuple(key)} '
+                                   f'from {msg.cell_id!r}')
+            return
+        attempt = receipt.attempt
+        self.store.record(attempt, result, self.ga.scoring.score(result), msg.cell_id,
+                          self._sent_at.pop(key, None))
+        summary = self.ga.tell(key, result)
+        if summary is not None:
+            self._on_generation(summary)
+
+    def _on_generation(self, summary) -> None:
+        best = summary.best_clan
+        self.get_logger().info(
+            f'generation {summary.generation + 1}/{self.ga_config.n_generations}: best clan '
+            f'{best.clan} score {best.best_mean_score:.3f}, time {best.best_mean_time_s:.2f} s, '
+            f'success {best.best_success_rate:.0%}')
+        self._summaries.publish(summary_msg(
+            self.config['run_id'], summary, self.ga_config.n_generations,
+            self.store.count(self.config['run_id']), self.ga_config.n_attempts,
+            self.get_clock().now().to_msg()))
+        self._publish_best()
+        self._submit_generation()
+
+    def _publish_best(self) -> None:
+        self._best.publish(Float64MultiArray(data=self.ga.best_genes.tolist()))
+
+    def _log_progress(self) -> None:
+        done = self.store.count(self.config['run_id'])
+        total = self.ga_config.n_attempts
+        rate = (done - self._done_at_start) / max(time.monotonic() - self._started, 1e-9)
+        eta = f'{(total - done) / rate:.0f} s' if rate > 0 else 'unknown'
+        self.get_logger().info(f'{done}/{total} attempts, {rate:.2f} attempts/s, '
+                               f'{len(self.dispatcher.cells)} cells, ETA {eta}')
+
+    def _finish(self) -> None:
+        self.get_logger().info(f'run {self.config["run_id"]!r} complete: best genes '
+                               f'{np.round(self.ga.best_genes, 4).tolist()}')
+        if self.config['learning_curve_png'] and self.ga.history:
+            save_learning_curve(self.ga.history, self.config['learning_curve_png'])
+        if self.config['exit_when_done']:
+            self.context.try_shutdown()
+
+    def destroy_node(self):
+        """Close the trial store (everything is committed already), then leave the graph."""
+        self.store.close()
+        return super().destroy_node()
+
+
+def main(args=None):
+    return run(GaDriver, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,215 @@
+"""The model node (PC side): learns every attempt, serves predictions and its own quality."""
+
+import threading
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+import numpy as np
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+
+from masl_interfaces.msg import TrialResult
+from masl_interfaces.srv import GetQuality, Predict
+from masl_ros.ga import AttemptKey, parse_trial_id
+from masl_ros.learner import Learner, NotTrained, REFIT_POLICIES
+from masl_ros.model import PerformanceModel
+from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.convert import attempt_of
+from masl_ros.nodes.entry import run
+from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
+from masl_ros.scoring import Scoring
+from masl_ros.store import TrialStore
+from masl_ros.studies import valve_body_ga_parameters
+
+_STUDY = valve_body_ga_parameters()
+
+PARAMETERS = (
+    ParamSpec('task', 'valve_body', 'Learn only results of this task.'),
+    ParamSpec('store_path', '', 'Trial store to learn from at start ("" = none).'),
+    ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower gene bounds; inputs map to [-1, 1].'),
+    ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper gene bounds; inputs map to [-1, 1].'),
+    ParamSpec('mutable', _STUDY['mutable'].tolist(), 'Gene elements the quality surface spans.'),
+    ParamSpec('beta', 1.0, 'Weight of time against force in the score, Eq. (3).', 0.0, 1.0),
+    ParamSpec('t_max_s', 10.0, 'Time that scores 0, Eq. (3), s.', 1e-3, 1e4),
+    ParamSpec('f_max_n', 50.0, 'Mean force that scores 0, Eq. (3), N.', 1e-3, 1e4),
+    ParamSpec('hidden_layer_sizes', [20], 'Neurons per hidden layer.', minimum=1, maximum=1000),
+    ParamSpec('max_epochs', 5000, 'Training epochs (lbfgs: iterations) at most.', 1, 1000000),
+    ParamSpec('solver', 'lbfgs', 'MLPRegressor solver.', choices=('lbfgs', 'adam', 'sgd')),
+    ParamSpec('seed', 0, 'Seed of the network initialisation.', minimum=0, maximum=2**31 - 1),
+    ParamSpec('refit_policy', 'every_n_sequences', 'When to retrain.', choices=REFIT_POLICIES),
+    ParamSpec('refit_every', 10, 'every_n_sequences: new sequences between fits.', 1, 100000),
+    ParamSpec('min_sequences', 5, 'Distinct sequences needed before the first fit.', 1, 100000),
+    ParamSpec('grid_step', 0.1, 'Quality surface grid step h in [-1, 1] units.', 0.01, 1.0),
+    ParamSpec('filter_half_width', 1, 'Quality low-pass half-width k, samples.', 1, 100),
+    ParamSpec('diagnostics_period_s', 1.0, 'Period of the /diagnostics status, s.', 0.1, 3600.0),
+)
+
+
+class Model(Node):
+    """Learns from ``/trial_results`` (and the store at start); fits in a background thread."""
+
+    def __init__(self, **kwargs):
+        super().__init__('model', **kwargs)
+        self.config = p = declare_parameters(self, PARAMETERS)
+        try:
+            self.learner = Learner(
+                p['gene_lo'], p['gene_hi'], p['mutable'],
+                Scoring(p['beta'], p['t_max_s'], p['f_max_n']), self._make_model,
+                p['refit_policy'], p['refit_every'], p['min_sequences'])
+            self._make_model(self.learner.lo, self.learner.hi).get_params()
+        except ValueError as error:
+            raise ParameterError(f'invalid model parameters: {error}') from error
+        self._fit_wanted = threading.Event()
+        self._stopping = threading.Event()
+        self._last_error = ''
+        if p['store_path']:
+            self._learn_store(p['store_path'])
+        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
+        # Own groups: a prediction must not wait behind a burst of results.
+        services = MutuallyExclusiveCallbackGroup()
+        self.create_service(Predict, '~/predict', self._on_predict, callback_group=services)
+        self.create_service(GetQuality, '~/get_quality', self._on_quality,
+                            callback_group=MutuallyExclusiveCallbackGroup())
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_timer(p['diagnostics_period_s'], self._publish_diagnostics)
+        self._trainer = threading.Thread(target=self._train_loop, name='trainer', daemon=True)
+        self._trainer.start()
+        self._request_fit()
+
+    def _make_model(self, lo, hi) -> PerformanceModel:
+        p = self.config
+        return PerformanceModel(lo, hi, hidden_layer_sizes=tuple(p['hidden_layer_sizes']),
+                                max_epochs=p['max_epochs'], solver=p['solver'],
+                                random_state=p['seed'])
+
+    def _learn_store(self, path: str) -> None:
+        with TrialStore(path) as store:
+            logged = store.dataset(task=self.config['task'] or None)
+        for i in range(len(logged.score)):
+            key = AttemptKey(logged.run_id[i], logged.trial_id[i], int(logged.repeat[i]))
+            self._add(key, logged.genes[i], attempt_of_row(logged, i))
+        self.get_logger().info(f'learned {self.learner.n_attempts} attempts '
+                               f'({self.learner.n_sequences} sequences) from {path}')
+
+    def _on_result(self, msg: TrialResult) -> None:
+        if self.config['task'] and msg.task != self.config['task']:
+            return
+        try:
+            result = attempt_of(msg)
+        except ValueError as error:
+            self.get_logger().warning(f'dropped malformed result {msg.trial_id}: {error}')
+            return
+        self._add(AttemptKey(msg.run_id, msg.trial_id, msg.repeat_index), msg.genes, result)
+        self._request_fit()
+
+    def _add(self, key, genes, result) -> None:
+        try:
+            generation = parse_trial_id(key.trial_id)[0]
+        except ValueError:
+            generation = -1  # an attempt run by hand, not by the GA
+        try:
+            self.learner.add(key, genes, result, generation)
+        except ValueError as error:
+            self.get_logger().warning(f'not learning attempt {tuple(key)}: {error}')
+
+    def _request_fit(self) -> None:
+        if self.learner.due():
+            self._fit_wanted.set()
+
+    def _train_loop(self) -> None:
+        while not self._stopping.is_set():
+            if not self._fit_wanted.wait(timeout=0.2):
+                continue
+            self._fit_wanted.clear()
+            try:
+                fit = self.learner.refit()
+            except Exception as error:  # keep serving the last good fit
+                self._last_error = f'{type(error).__name__}: {error}'
+                self.get_logger().error(f'fit failed: {self._last_error}')
+                continue
+            self._last_error = ''
+            self.get_logger().info(f'fitted on {fit.data.n_sequences} sequences '
+                                   f'({fit.data.n_attempts} attempts) in {fit.fit_time_s:.2f} s')
+            self._request_fit()
+
+    def _on_predict(self, request, response):
+        response.trained = self.learner.fit is not None
+        n = request.gene_length
+        if n == 0 or len(request.genes) % n:
+            response.message = (f'{len(request.genes)} genes do not split into candidates of '
+                                f'gene_length {n}')
+            return response
+        try:
+            response.scores = self.learner.predict(
+                np.asarray(request.genes).reshape(-1, n)).tolist()
+        except (NotTrained, ValueError) as error:
+            response.message = str(error)
+            return response
+        response.success = True
+        response.n_sequences = self.learner.fit.data.n_sequences
+        response.message = f'{len(response.scores)} candidates predicted'
+        return response
+
+    def _on_quality(self, request, response):
+        response.trained = self.learner.fit is not None
+        try:
+            quality = self.learner.quality(
+                np.asarray(request.reference_genes),
+                request.grid_step or self.config['grid_step'],
+                request.filter_half_width or self.config['filter_half_width'])
+        except (NotTrained, ValueError) as error:
+            response.message = str(error)
+            return response
+        response.success = True
+        response.message = quality.sampling
+        response.n_samples = quality.n_samples
+        response.n_sequences = quality.n_sequences
+        response.fit_error = quality.fit_error
+        response.natural_variance = quality.natural_variance
+        response.fitness = quality.fitness
+        response.potential_improvement = quality.potential_improvement
+        response.horizontal_score = quality.horizontal_score
+        response.smoothness_error = quality.smoothness_error
+        response.frequency_score = quality.frequency_score
+        response.quality = quality.quality
+        response.mutable_axes = list(quality.mutable_axes)
+        response.sampling = quality.sampling
+        return response
+
+    def _publish_diagnostics(self) -> None:
+        fit = self.learner.fit
+        status = DiagnosticStatus(name=f'{self.get_name()}: assistive model',
+                                  hardware_id=self.get_fully_qualified_name())
+        if self._last_error:
+            status.level, status.message = DiagnosticStatus.ERROR, self._last_error
+        elif fit is None:
+            status.level, status.message = DiagnosticStatus.WARN, 'not trained'
+        else:
+            status.level, status.message = DiagnosticStatus.OK, 'trained'
+        values = {'attempts': self.learner.n_attempts, 'sequences': self.learner.n_sequences,
+                  'fitted_sequences': fit.data.n_sequences if fit else 0,
+                  'last_fit_s': round(fit.fit_time_s, 3) if fit else 0.0}
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self._diagnostics.publish(array)
+
+    def destroy_node(self):
+        """Stop the trainer after the fit under way, then leave the graph."""
+        self._stopping.set()
+        self._trainer.join(timeout=60.0)
+        return super().destroy_node()
+
+
+def attempt_of_row(logged, i):
+    """Return row ``i`` of a store dataset as an AttemptResult (only what scoring reads)."""
+    from masl_ros.trial import AttemptResult, Outcome
+    return AttemptResult(Outcome(int(logged.outcome[i])), float(logged.time_s[i]),
+                         float(logged.mean_force_n[i]))
+
+
+def main(args=None):
+    return run(Model, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
