@@ -1,24 +1,18 @@
 """
-A synchronous run loop (GA + trial store + an evaluate callable), resumable from the store.
+The run loop: GA + trial store + dispatcher, event-driven (``Driver``) or synchronous (``run``).
 
-It is the direct-core baseline of the benchmarks and the reference for resume semantics:
-a ROS driver does the same steps, only with results arriving as events.
+``Driver`` holds every decision a ROS driver node needs, so the node only converts
+messages; ``run`` drives it with one cell and a direct ``evaluate`` callable: the
+direct-core baseline of the benchmarks and the reference for resume semantics.
 """
 
 from dataclasses import dataclass
+import math
 import time
 
 from masl_ros.assist import Unassisted
+from masl_ros.dispatch import Dispatcher, ResultStatus
 from masl_ros.ga import ClanGA
-
-
-@dataclass(frozen=True)
-class RunOutcome:
-    """The finished (or stopped) GA, and how many attempts were replayed and evaluated."""
-
-    ga: ClanGA
-    replayed: int
-    evaluated: int
 
 
 def run_config(config, strategy) -> dict:
@@ -39,6 +33,79 @@ def resume_ga(store, run_id: str, config, strategy=None, task: str = '') -> tupl
     return ga, ga.replay(store.attempts(run_id))
 
 
+@dataclass(frozen=True)
+class Handled:
+    """What became of a received result; ``summary`` is set when it completed a generation."""
+
+    status: ResultStatus
+    summary: object = None
+
+
+class Driver:
+    """
+    An event-driven run: call ``poll`` on a timer and ``on_result`` per result message.
+
+    Construction resumes ``run_id`` from ``store`` (nothing committed is re-run) and
+    queues the open generation. Each counted result is committed before the GA is told;
+    when it completes a generation the next one's plan is committed and queued.
+    """
+
+    def __init__(self, store, run_id: str, config, strategy=None, task: str = '',
+                 cell_ids=(), timeout_s: float = 60.0, clock=time.time):
+        self.store = store
+        self.run_id = run_id
+        self.ga, self.replayed = resume_ga(store, run_id, config, strategy, task)
+        self.dispatcher = Dispatcher(cell_ids, timeout_s)
+        self._clock = clock
+        self._sent_at = {}
+        self._queue_generation()
+
+    @property
+    def done(self) -> bool:
+        """Tell whether the run is complete."""
+        return self.ga.done
+
+    def poll(self, now_s: float) -> list:
+        """Return the sends (``dispatch.Send``) to publish now; ``now_s`` is monotonic seconds."""
+        sends = self.dispatcher.assign(now_s)
+        for send in sends:
+            self._sent_at.setdefault(send.attempt.key, self._clock())
+        return sends
+
+    def on_result(self, key, cell_id: str, result) -> Handled:
+        """
+        Handle one result for ``key = (run_id, trial_id, repeat)`` from ``cell_id``.
+
+        Raises ValueError for a malformed result (e.g. a success with a non-finite time)
+        before anything is touched: log it and drop it. A late, duplicate or unknown
+        result is returned as such and neither stored nor told.
+        """
+        score = self.ga.scoring.score(result)
+        receipt = self.dispatcher.receive(key, cell_id)
+        if not receipt.status.counts:
+            return Handled(receipt.status)
+        attempt = receipt.attempt
+        self.store.record(attempt, result, score, cell_id, self._sent_at.pop(attempt.key, None))
+        summary = self.ga.tell(attempt.key, result)
+        if summary is not None:
+            self._queue_generation()
+        return Handled(receipt.status, summary)
+
+    def _queue_generation(self):
+        if not self.ga.done:
+            self.store.save_plan(self.run_id, self.ga.plan)
+            self.dispatcher.submit(self.ga.pending_attempts())
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """The finished (or stopped) GA, and how many attempts were replayed and evaluated."""
+
+    ga: ClanGA
+    replayed: int
+    evaluated: int
+
+
 def run(store, run_id: str, config, evaluate, strategy=None, task: str = '',
         cell_id: str = 'direct', on_generation=None) -> RunOutcome:
     """
@@ -47,16 +114,12 @@ def run(store, run_id: str, config, evaluate, strategy=None, task: str = '',
     Each result is committed to ``store`` before the GA is told; ``on_generation`` is
     called with each GenerationSummary completed by a new result.
     """
-    ga, replayed = resume_ga(store, run_id, config, strategy, task)
+    driver = Driver(store, run_id, config, strategy, task, [cell_id], timeout_s=math.inf)
     evaluated = 0
-    while not ga.done:
-        store.save_plan(run_id, ga.plan)
-        for attempt in ga.pending_attempts():
-            sent_at = time.time()
-            result = evaluate(attempt)
-            store.record(attempt, result, ga.scoring.score(result), cell_id, sent_at)
+    while not driver.done:
+        for send in driver.poll(time.monotonic()):
+            handled = driver.on_result(send.attempt.key, cell_id, evaluate(send.attempt))
             evaluated += 1
-            summary = ga.tell(attempt.key, result)
-            if summary is not None and on_generation is not None:
-                on_generation(summary)
-    return RunOutcome(ga, replayed, evaluated)
+            if handled.summary is not None and on_generation is not None:
+                on_generation(handled.summary)
+    return RunOutcome(driver.ga, driver.replayed, evaluated)

@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from masl_ros.assist import ModelRanked
+from masl_ros.dispatch import ResultStatus
 from masl_ros.gene_space import GAConfig
 from masl_ros.plots import best_clan_time_s, plot_learning_curves
-from masl_ros.runner import run
+from masl_ros.runner import Driver, run
 from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.trial import AttemptResult, Outcome
 
@@ -123,3 +124,68 @@ def test_a_runs_history_gives_a_learning_curve_png(store, tmp_path):
                                 tmp_path / 'curve.png', reference_time_s=2.0)
     with open(path, 'rb') as png:
         assert png.read(8) == b'\x89PNG\r\n\x1a\n'
+
+
+def drive(driver, evaluate, stop_after=None, timeout_s=5.0):
+    """Simulate two cells: a answers in 1 s, b in 1.7 s and loses every 5th send."""
+    now_s, in_flight, n_sends, n_results = 0.0, [], 0, 0
+    statuses, resends = [], []
+    while not driver.done:
+        for send in driver.poll(now_s):
+            n_sends += 1
+            resends += [send] if send.n_sends > 1 else []
+            if not (send.cell_id == 'b' and n_sends % 5 == 0):
+                delay_s = 1.0 if send.cell_id == 'a' else 1.7
+                in_flight.append((now_s + delay_s, send))
+        now_s += 0.5
+        for due in [f for f in in_flight if f[0] <= now_s]:
+            in_flight.remove(due)
+            send = due[1]
+            result = evaluate(send.attempt)
+            for _ in range(1 + (n_results % 4 == 0)):  # every 4th result arrives twice
+                statuses.append(driver.on_result(send.attempt.key, send.cell_id, result).status)
+            n_results += 1
+            if stop_after is not None and n_results == stop_after:
+                return statuses, resends
+    return statuses, resends
+
+
+def test_an_event_driven_run_with_two_cells_ends_like_the_synchronous_one(tmp_path, store):
+    reference = run(store, 'reference', CONFIG, Bowl()).ga
+    with TrialStore(tmp_path / 'driven.db', synchronous='NORMAL') as driven:
+        driver = Driver(driven, 'run', CONFIG, cell_ids=['a', 'b'], timeout_s=5.0)
+        statuses, resends = drive(driver, Bowl())
+        assert driven.count('run') == CONFIG.n_attempts
+        assert {a.cell_id for a in driven.attempts('run')} == {'a', 'b'}
+    assert statuses.count(ResultStatus.DUPLICATE) > 0 and resends
+    assert sum(s.counts for s in statuses) == CONFIG.n_attempts
+    np.testing.assert_array_equal(driver.ga.parents, reference.parents)
+    assert [s.to_dict() for s in driver.ga.history] == [s.to_dict() for s in reference.history]
+
+
+def test_a_restarted_driver_resumes_where_the_killed_one_stopped(tmp_path, store):
+    reference = run(store, 'reference', CONFIG, Bowl()).ga
+    with TrialStore(tmp_path / 'driven.db', synchronous='NORMAL') as driven:
+        drive(Driver(driven, 'run', CONFIG, cell_ids=['a', 'b']), Bowl(), stop_after=37)
+        restarted = Driver(driven, 'run', CONFIG, cell_ids=['a', 'b'])
+        assert restarted.replayed == driven.count('run') == 37
+        drive(restarted, Bowl())
+        assert driven.count('run') == CONFIG.n_attempts
+    np.testing.assert_array_equal(restarted.ga.parents, reference.parents)
+
+
+def test_a_malformed_result_is_refused_before_anything_is_touched(store):
+    driver = Driver(store, 'run', CONFIG, cell_ids=['a'])
+    [send] = driver.poll(0.0)
+    broken = AttemptResult(Outcome.SUCCESS, time_s=float('nan'))
+    with pytest.raises(ValueError, match='finite time_s'):
+        driver.on_result(send.attempt.key, 'a', broken)
+    assert store.count('run') == 0 and driver.dispatcher.cells == {'a': True}
+    handled = driver.on_result(send.attempt.key, 'a', Bowl()(send.attempt))
+    assert handled.status is ResultStatus.NEW and store.count('run') == 1
+
+
+def test_an_unknown_result_is_neither_stored_nor_told(store):
+    driver = Driver(store, 'run', CONFIG, cell_ids=['a'])
+    handled = driver.on_result(('run', 'g3-c0-m0', 0), 'a', AttemptResult(Outcome.SUCCESS, 1.0))
+    assert handled.status is ResultStatus.UNKNOWN and store.count('run') == 0
