@@ -10,8 +10,20 @@ def best_clan_time_s(history) -> np.ndarray:
     return np.array([summary.best_clan.best_mean_time_s for summary in history])
 
 
+def save_learning_curve(history, path, title: str = '') -> str:
+    """
+    Write the learning curve of one run (a ``ClanGA.history``) to ``path``.
+
+    The reference line is the grandparent's expected time: the mean over clans of the
+    parents' time in generation 0 (every clan's parent is then the grandparent).
+    """
+    grandparent_time_s = float(np.mean([c.parent_mean_time_s for c in history[0].clans]))
+    return plot_learning_curves({'best clan': best_clan_time_s(history)}, path,
+                                grandparent_time_s, title, reference_label='grandparent')
+
+
 def plot_learning_curves(curves: dict, path, reference_time_s: float = None,
-                         title: str = '') -> str:
+                         title: str = '', reference_label: str = 'reference') -> str:
     """
     Write a learning-curve PNG to ``path`` and return the path.
 
@@ -33,7 +45,7 @@ def plot_learning_curves(curves: dict, path, reference_time_s: float = None,
             axes.fill_between(generations, runs.min(axis=0), runs.max(axis=0),
                               color=line.get_color(), alpha=0.2)
     if reference_time_s is not None:
-        axes.axhline(reference_time_s, color='gray', linestyle='--', label='reference')
+        axes.axhline(reference_time_s, color='gray', linestyle='--', label=reference_label)
     axes.set_xlabel('generation')
     axes.set_ylabel('expected time of the best clan (s)')
     axes.set_title(title)

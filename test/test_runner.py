@@ -6,7 +6,7 @@ import pytest
 from masl_ros.assist import ModelRanked
 from masl_ros.dispatch import ResultStatus
 from masl_ros.gene_space import GAConfig
-from masl_ros.plots import best_clan_time_s, plot_learning_curves
+from masl_ros.plots import best_clan_time_s, plot_learning_curves, save_learning_curve
 from masl_ros.runner import Driver, run
 from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.trial import AttemptResult, Outcome
@@ -122,8 +122,10 @@ def test_a_runs_history_gives_a_learning_curve_png(store, tmp_path):
     assert times_s[0] == history[0].best_clan.best_mean_time_s
     path = plot_learning_curves({'unassisted': times_s, 'seeds': [times_s, times_s + 0.1]},
                                 tmp_path / 'curve.png', reference_time_s=2.0)
-    with open(path, 'rb') as png:
-        assert png.read(8) == b'\x89PNG\r\n\x1a\n'
+    single = save_learning_curve(history, tmp_path / 'run.png', title='bowl')
+    for png_path in (path, single):
+        with open(png_path, 'rb') as png:
+            assert png.read(8) == b'\x89PNG\r\n\x1a\n'
 
 
 def drive(driver, evaluate, stop_after=None, timeout_s=5.0):
