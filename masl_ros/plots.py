@@ -2,6 +2,7 @@
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 import numpy as np
 
 
@@ -47,6 +48,7 @@ def plot_learning_curves(curves: dict, path, reference_time_s: float = None,
     if reference_time_s is not None:
         axes.axhline(reference_time_s, color='gray', linestyle='--', label=reference_label)
     axes.set_xlabel('generation')
+    axes.xaxis.set_major_locator(MaxNLocator(integer=True))
     axes.set_ylabel('expected time of the best clan (s)')
     axes.set_title(title)
     axes.grid(True, alpha=0.3)

@@ -5,6 +5,9 @@ import xml.etree.ElementTree as ElementTree
 import numpy as np
 
 
+_EYE = np.eye(3)
+
+
 def _rotation(axis, angle):
     x, y, z = axis
     c, s, v = np.cos(angle), np.sin(angle), 1.0 - np.cos(angle)
@@ -41,8 +44,10 @@ def orientation_error(target, current):
 
 
 def _jacobian(tip, joint_frames):
-    origins, axes = (np.array(column) for column in zip(*joint_frames))
-    return np.vstack([np.cross(axes, tip[:3, 3] - origins).T, axes.T])
+    origins, axes = (np.array(column).T for column in zip(*joint_frames))
+    lever = tip[:3, 3, None] - origins
+    linear = axes[[1, 2, 0]] * lever[[2, 0, 1]] - axes[[2, 0, 1]] * lever[[1, 2, 0]]
+    return np.vstack([linear, axes])
 
 
 class SerialChain:
@@ -61,6 +66,7 @@ class SerialChain:
         # Fixed joints are folded into the next origin: one (origin, axis) per variable.
         self._origins = []
         self._axes = []
+        self._skews = []
         pending = np.eye(4)
         for joint in reversed(chain):
             origin = joint.find('origin')
@@ -70,7 +76,11 @@ class SerialChain:
             if joint.get('type') == 'revolute':
                 axis = np.array([float(v) for v in joint.find('axis').get('xyz').split()])
                 self._origins.append(pending)
-                self._axes.append(axis / np.linalg.norm(axis))
+                axis = axis / np.linalg.norm(axis)
+                self._axes.append(axis)
+                skew = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]],
+                                 [-axis[1], axis[0], 0.0]])
+                self._skews.append((skew, skew @ skew))
                 pending = np.eye(4)
         self._tip_offset = pending
         self.dof = len(self._axes)
@@ -80,11 +90,13 @@ class SerialChain:
         rotation = np.eye(3)
         position = np.zeros(3)
         joint_frames = []
-        for origin, axis, angle in zip(self._origins, self._axes, q):
+        for origin, axis, (skew, skew_2), angle in zip(self._origins, self._axes,
+                                                       self._skews, q):
             position = position + rotation @ origin[:3, 3]
             rotation = rotation @ origin[:3, :3]
             joint_frames.append((position, rotation @ axis))
-            rotation = rotation @ _rotation(axis, angle)
+            # Rodrigues: R = I + sin(q) K + (1 - cos(q)) K^2.
+            rotation = rotation @ (_EYE + np.sin(angle) * skew + (1.0 - np.cos(angle)) * skew_2)
         tip = _transform(rotation @ self._tip_offset[:3, :3],
                          position + rotation @ self._tip_offset[:3, 3])
         return tip, joint_frames

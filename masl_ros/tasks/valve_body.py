@@ -22,7 +22,7 @@ class ValveBody(Task):
     def __init__(self, plug_diameter_m=0.012, clearance_m=0.001, chamfer_m=0.001,
                  hole_depth_m=0.02, hole_pitch_m=0.05, target_hole=1,
                  body_position=(0.5, 0.0, 0.2), approach_gap_m=0.001, offset_range_m=0.003,
-                 nominal_offset_xy_m=(0.0, 0.0), insertion_depth_m=0.003,
+                 nominal_offset_xy_m=(0.0, 0.0), insertion_depth_m=0.0019,
                  contact_stiffness_n_m=3e4, friction=0.3, collision_margin_m=1e-4):
         if clearance_m <= 0 or plug_diameter_m <= 0:
             raise ValueError(f'plug_diameter_m={plug_diameter_m} and clearance_m='
