@@ -2,11 +2,12 @@
 
 import math
 
+import numpy as np
+import pytest
+
 from masl_ros.genes import (GeneError, LAYOUT, Primitive, sequence_bounds, stage_bounds,
                             stage_genes, STAGE_LENGTH, USED_LENGTH, validate_genes,
                             valve_body_reference_genes)
-import numpy as np
-import pytest
 
 
 def test_a_stage_is_twenty_floats_with_at_most_fifteen_used():

@@ -1,10 +1,11 @@
 """Specification of an attempt on the cell: reset, determinism, invalid genes, ticks."""
 
+import numpy as np
+import pytest
+
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.sim.cell import Cell, CellState
 from masl_ros.trial import Outcome
-import numpy as np
-import pytest
 
 
 @pytest.fixture(scope='module')

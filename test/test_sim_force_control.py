@@ -1,10 +1,11 @@
 """Specification of the emulated IRC5 force control and the wrist F/T sensing."""
 
+import numpy as np
+import pytest
+
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.cell import Cell
 from masl_ros.trial import Outcome
-import numpy as np
-import pytest
 
 SETTLED_AFTER_S = 0.8
 

@@ -2,9 +2,10 @@
 
 import math
 
+import numpy as np
+
 from masl_ros.genes import Primitive, stage_genes, validate_genes
 from masl_ros.sim.primitives import pattern_for
-import numpy as np
 
 DT_S = 1.0 / 120.0
 

@@ -3,11 +3,12 @@
 import math
 import xml.etree.ElementTree as ElementTree
 
-from masl_ros.sim.robot import merged_urdf, Robot
-from masl_ros.tasks import get_task
 import numpy as np
 import pybullet
 import pytest
+
+from masl_ros.sim.robot import merged_urdf, Robot
+from masl_ros.tasks import get_task
 
 
 @pytest.fixture(scope='module')

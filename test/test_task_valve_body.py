@@ -1,11 +1,12 @@
 """Specification of the valve-body task: insertion by spiral search, with real physics."""
 
+import numpy as np
+import pytest
+
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.sim.cell import Cell
 from masl_ros.tasks import get_task, task_names
 from masl_ros.trial import Outcome
-import numpy as np
-import pytest
 
 OFFSET_RANGE_M = 0.003    # lateral start offset, uniform on x and y: |offset| <= 4.2 mm
 REFERENCE_RADIUS_M = valve_body_reference_genes()[6]

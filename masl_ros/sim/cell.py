@@ -2,6 +2,9 @@
 
 from dataclasses import dataclass, field
 
+import numpy as np
+import pybullet
+
 from masl_ros.genes import GeneError, validate_genes
 from masl_ros.sim.force_control import Admittance, ForceControlSettings
 from masl_ros.sim.ft_sensor import FtSensor
@@ -9,8 +12,6 @@ from masl_ros.sim.primitives import pattern_for
 from masl_ros.sim.robot import Robot
 from masl_ros.tasks import get_task
 from masl_ros.trial import AttemptResult, Outcome
-import numpy as np
-import pybullet
 
 SEED_JOINTS_RAD = (0.0, 0.5, 0.3, 0.0, 0.8, 0.0)
 

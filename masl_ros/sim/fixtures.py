@@ -40,7 +40,7 @@ def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, h
     radius just fits), bevelled by ``chamfer_m``; under the holes a floor slab stops the part.
     The plate's top is at ``position[2] + height_m``. Every convex piece is its own static
     body, since pybullet sets the collision margin (which inflates hulls) per body only.
-    Returns the body ids.
+    A visual-only stand fills the space down to the floor. Returns the body ids.
     """
     edges = np.linspace(0.0, 2 * np.pi, sectors + 1) + np.pi / sectors
     bodies = []
@@ -69,6 +69,13 @@ def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, h
                                    physicsClientId=client)))
     for body in bodies:
         pybullet.changeDynamics(body, -1, collisionMargin=margin_m, physicsClientId=client)
+    stand_half = [half_extents[0] + 0.03, half_extents[1] + 0.03, position[2] / 2 - 0.005]
+    stand = pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=stand_half,
+                                       rgbaColor=(0.35, 0.3, 0.25, 1.0), physicsClientId=client)
+    stand_centre = [position[0] + floor_centre[0], position[1] + floor_centre[1],
+                    stand_half[2]]
+    bodies.append(pybullet.createMultiBody(0.0, -1, stand, basePosition=stand_centre,
+                                           physicsClientId=client))
     return bodies
 
 
@@ -78,5 +85,11 @@ def _static_body(client, position, shape, visual):
 
 
 def _hull_indices(vertices):
-    """Return triangle indices of the convex hull of ``vertices`` (for the visual mesh)."""
-    return ConvexHull(np.asarray(vertices)).simplices.flatten().tolist()
+    """Return outward-wound triangle indices of the hull of ``vertices`` (visual mesh)."""
+    points = np.asarray(vertices)
+    hull = ConvexHull(points)
+    triangles = []
+    for (a, b, c), equation in zip(hull.simplices, hull.equations):
+        normal = np.cross(points[b] - points[a], points[c] - points[a])
+        triangles += [a, b, c] if np.dot(normal, equation[:3]) > 0 else [a, c, b]
+    return [int(index) for index in triangles]

@@ -7,8 +7,9 @@ it presses (force control along the tool axis) and when it is exhausted are its 
 
 import math
 
-from masl_ros.genes import Primitive
 import numpy as np
+
+from masl_ros.genes import Primitive
 
 
 class SpiralSearch:

@@ -4,9 +4,10 @@ import os
 import tempfile
 import xml.etree.ElementTree as ElementTree
 
-from masl_ros.sim.kinematics import SerialChain
 import numpy as np
 import pybullet
+
+from masl_ros.sim.kinematics import SerialChain
 
 URDF_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
     os.path.abspath(__file__)))), 'urdf')
