@@ -26,9 +26,11 @@ TRIAL_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 PARAMETERS = (
     ParamSpec('cell_id', '', 'Name reported with every result; empty: the node namespace.'),
     ParamSpec('task', 'valve_body', 'The task this cell is set up for.', choices=task_names()),
-    ParamSpec('start_offset_max_m', 0.003,
+    ParamSpec('offset_range_m', 0.003,
               'Start uncertainty: lateral x and y offsets drawn uniformly in +-this, m.',
               minimum=0.0, maximum=0.02),
+    ParamSpec('clearance_m', 0.001, 'Diametral clearance between part and hole, m.',
+              minimum=1e-5, maximum=0.01),
     ParamSpec('wrench_rate_hz', 0.0,
               'Rate of the wrist wrench and joint state streams in simulated time, Hz; 0 = off.',
               minimum=0.0, maximum=1000.0),
@@ -74,8 +76,8 @@ class Controller(Node):
         return response
 
     def _robot_loop(self) -> None:
-        cell = Cell(task=self.config['task'],
-                    start_offset_max_m=self.config['start_offset_max_m'])
+        cell = Cell(task=self.config['task'], offset_range_m=self.config['offset_range_m'],
+                    clearance_m=self.config['clearance_m'])
         try:
             while not self._stopping.is_set():
                 try:

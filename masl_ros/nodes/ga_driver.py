@@ -12,7 +12,6 @@ from std_msgs.msg import Float64MultiArray
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.assist import ModelRanked, QualityGated, Unassisted
-from masl_ros.dispatch import Dispatcher
 from masl_ros.ga import AttemptKey
 from masl_ros.gene_space import ConfigError, GAConfig
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
@@ -20,7 +19,7 @@ from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
 from masl_ros.plots import save_learning_curve
-from masl_ros.runner import resume_ga
+from masl_ros.runner import Driver
 from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 
@@ -90,26 +89,25 @@ class GaDriver(Node):
                                            callback_group=self._models)
         self.store = TrialStore(p['store_path'])
         try:
-            self.ga, replayed = resume_ga(self.store, p['run_id'], self.ga_config,
-                                          self._strategy(), p['task'])
+            self.driver = Driver(self.store, p['run_id'], self.ga_config, self._strategy(),
+                                 p['task'], timeout_s=p['attempt_timeout_s'])
         except RunConfigMismatch as error:
             self.store.close()
             raise ParameterError(str(error)) from error
-        self.dispatcher = Dispatcher(timeout_s=p['attempt_timeout_s'])
-        self._sent_at = {}
+        self.ga = self.driver.ga
         self._cell_topics = {}
         self._started = time.monotonic()
-        self._done_at_start = replayed
         self._summaries = self.create_publisher(GenerationSummary, 'generation_summary', LATCHED)
         self._best = self.create_publisher(Float64MultiArray, 'best_genes', LATCHED)
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
         self.create_timer(p['dispatch_period_s'], self._dispatch)
         self.create_timer(10.0, self._log_progress)
         self.get_logger().info(
-            f'run {p["run_id"]!r}: {self.ga_config.n_attempts} attempts planned, {replayed} '
+            f'run {p["run_id"]!r}: {self.ga_config.n_attempts} attempts planned, '
+            f'{self.driver.replayed} '
             f'resumed from {p["store_path"]}, generation {self.ga.generation}')
         self._publish_best()
-        self._submit_generation()
+        self._log_selection()
 
     def _strategy(self):
         p = self.config
@@ -148,12 +146,10 @@ class GaDriver(Node):
             raise RuntimeError(response.message)
         return response.quality
 
-    def _submit_generation(self) -> None:
+    def _log_selection(self) -> None:
         if self.ga.done:
             self._finish()
             return
-        self.store.save_plan(self.config['run_id'], self.ga.plan)
-        self.dispatcher.submit(self.ga.pending_attempts())
         for trial in self.ga.plan:
             if trial.note and trial.member == 1:
                 self.get_logger().info(f'generation {trial.generation} clan {trial.clan}: '
@@ -171,17 +167,16 @@ class GaDriver(Node):
                 self._cell_topics[cell_id] = self.create_publisher(GeneSequence, topic,
                                                                    TRIAL_QOS)
             if self._cell_topics[cell_id].get_subscription_count() > 0:
-                self.dispatcher.add_cell(cell_id)
+                self.driver.dispatcher.add_cell(cell_id)
 
     def _dispatch(self) -> None:
         if self.ga.done:
             return
         self._discover_cells()
-        for send in self.dispatcher.assign(time.monotonic()):
+        for send in self.driver.poll(time.monotonic()):
             if send.n_sends > 1:
                 self.get_logger().warning(f'{send.attempt.key}: no result in time, sending '
                                           f'again (send {send.n_sends}) to {send.cell_id}')
-            self._sent_at.setdefault(send.attempt.key, time.time())
             self._cell_topics[send.cell_id].publish(sequence_msg(
                 send.attempt, self.config['task'], send.cell_id,
                 self.get_clock().now().to_msg()))
@@ -191,21 +186,15 @@ class GaDriver(Node):
             return
         key = AttemptKey(msg.run_id, msg.trial_id, msg.repeat_index)
         try:
-            result = attempt_of(msg)
+            handled = self.driver.on_result(key, msg.cell_id, attempt_of(msg))
         except ValueError as error:
             self.get_logger().warning(f'dropped malformed result {tuple(key)}: {error}')
             return
-        receipt = self.dispatcher.receive(key, msg.cell_id)
-        if not receipt.status.counts:
-            self.get_logger().info(f'dropped {receipt.status.value} result {tuple(key)} '
+        if not handled.status.counts:
+            self.get_logger().info(f'dropped {handled.status.value} result {tuple(key)} '
                                    f'from {msg.cell_id!r}')
-            return
-        attempt = receipt.attempt
-        self.store.record(attempt, result, self.ga.scoring.score(result), msg.cell_id,
-                          self._sent_at.pop(key, None))
-        summary = self.ga.tell(key, result)
-        if summary is not None:
-            self._on_generation(summary)
+        elif handled.summary is not None:
+            self._on_generation(handled.summary)
 
     def _on_generation(self, summary) -> None:
         best = summary.best_clan
@@ -218,7 +207,7 @@ class GaDriver(Node):
             self.store.count(self.config['run_id']), self.ga_config.n_attempts,
             self.get_clock().now().to_msg()))
         self._publish_best()
-        self._submit_generation()
+        self._log_selection()
 
     def _publish_best(self) -> None:
         self._best.publish(Float64MultiArray(data=self.ga.best_genes.tolist()))
@@ -226,10 +215,10 @@ class GaDriver(Node):
     def _log_progress(self) -> None:
         done = self.store.count(self.config['run_id'])
         total = self.ga_config.n_attempts
-        rate = (done - self._done_at_start) / max(time.monotonic() - self._started, 1e-9)
+        rate = (done - self.driver.replayed) / max(time.monotonic() - self._started, 1e-9)
         eta = f'{(total - done) / rate:.0f} s' if rate > 0 else 'unknown'
         self.get_logger().info(f'{done}/{total} attempts, {rate:.2f} attempts/s, '
-                               f'{len(self.dispatcher.cells)} cells, ETA {eta}')
+                               f'{len(self.driver.dispatcher.cells)} cells, ETA {eta}')
 
     def _finish(self) -> None:
         self.get_logger().info(f'run {self.config["run_id"]!r} complete: best genes '

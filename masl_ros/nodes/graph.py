@@ -47,10 +47,10 @@ def wait_until(condition: Callable[[], bool], timeout_s: float, what: str) -> No
 class InProcessGraph:
     """Nodes sharing one private rclpy context and one executor spinning in a thread."""
 
-    def __init__(self, domain_id: int, num_threads: int = 6):
+    def __init__(self, domain_id: int, num_threads: int = 6, args: Optional[list] = None):
         os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
         self.context = Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
+        rclpy.init(args=args, context=self.context, domain_id=domain_id)
         self.executor = MultiThreadedExecutor(num_threads=num_threads, context=self.context)
         self._nodes: List[Node] = []
         self._thread = threading.Thread(target=self._spin, name='graph-executor', daemon=True)

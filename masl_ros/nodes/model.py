@@ -120,6 +120,8 @@ class Model(Node):
             if not self._fit_wanted.wait(timeout=0.2):
                 continue
             self._fit_wanted.clear()
+            if not self.learner.due():  # results that came in during the last fit
+                continue
             try:
                 fit = self.learner.refit()
             except Exception as error:  # keep serving the last good fit

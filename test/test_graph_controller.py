@@ -1,0 +1,107 @@
+"""The controller over real DDS: sequences in, results out, in-process and across processes."""
+
+from geometry_msgs.msg import WrenchStamped
+import pytest
+from rclpy.qos import qos_profile_sensor_data
+
+from graph_helpers import call, Inbox, wait_for_subscriber
+from masl_interfaces.msg import GeneSequence, TrialResult
+from masl_interfaces.srv import RunAttempt
+from masl_ros.genes import valve_body_reference_genes
+from masl_ros.nodes.controller import Controller, RESULTS_TOPIC, TRIAL_QOS
+
+pytestmark = [pytest.mark.graph, pytest.mark.physics]
+
+
+def sequence(trial_id='t0', repeat=0, genes=None, stage_count=1, task='', seed=7):
+    genes = valve_body_reference_genes().tolist() if genes is None else genes
+    return GeneSequence(run_id='spec', trial_id=trial_id, repeat_index=repeat,
+                        stage_count=stage_count, task=task, seed=seed, genes=genes)
+
+
+@pytest.fixture
+def cell(in_process):
+    """One controller in namespace cell_1 and a probe node with a result inbox."""
+    in_process.add(Controller, namespace='cell_1')
+    probe = in_process.plain_node('probe')
+    inbox = Inbox(probe, TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    publisher = probe.create_publisher(GeneSequence, '/cell_1/gene_sequence', TRIAL_QOS)
+    wait_for_subscriber(publisher)
+    return probe, publisher, inbox
+
+
+def test_a_gene_sequence_comes_back_as_a_result_with_its_ids(cell):
+    _, publisher, inbox = cell
+    publisher.publish(sequence(trial_id='g0-c1-m2', repeat=3))
+    (result,) = inbox.wait_for(1)
+    assert (result.run_id, result.trial_id, result.repeat_index) == ('spec', 'g0-c1-m2', 3)
+    assert result.cell_id == 'cell_1' and result.task == 'valve_body'
+    assert result.outcome == TrialResult.SUCCESS, result.detail
+    assert 0.0 < result.time_s < 10.0
+    assert 0.0 < result.mean_force_n <= result.peak_force_n
+    assert list(result.genes) == list(valve_body_reference_genes())
+
+
+@pytest.mark.parametrize('request_kwargs, reason', [
+    ({'genes': [1.0] * 19, 'stage_count': 1}, 'needs 20 genes'),
+    ({'genes': [float('nan')] * 20}, 'not finite'),
+    ({'genes': [9.0] + [0.0] * 19}, 'primitive id'),
+    ({'genes': valve_body_reference_genes().tolist()[:6] + [0.5]
+      + valve_body_reference_genes().tolist()[7:]}, 'outside'),
+    ({'task': 'sun_gear'}, "unknown task 'sun_gear'"),
+])
+def test_a_bad_request_is_answered_invalid_with_the_reason(cell, request_kwargs, reason):
+    _, publisher, inbox = cell
+    publisher.publish(sequence(trial_id='bad', **request_kwargs))
+    (result,) = inbox.wait_for(1)
+    assert result.outcome == TrialResult.INVALID_PARAMETERS
+    assert reason in result.detail
+
+
+def test_the_service_answers_while_topic_attempts_are_queued(cell):
+    probe, publisher, inbox = cell
+    for i in range(3):
+        publisher.publish(sequence(trial_id=f'queued{i}', seed=i))
+    client = probe.create_client(RunAttempt, '/cell_1/run_attempt')
+    answer = call(client, RunAttempt.Request(sequence=sequence(trial_id='on-demand')))
+    assert answer.result.trial_id == 'on-demand'
+    assert answer.result.outcome == TrialResult.SUCCESS, answer.result.detail
+    assert len(inbox.wait_for(4)) == 4
+
+
+def test_the_same_seed_and_genes_give_the_same_result(cell):
+    probe, _, _ = cell
+    client = probe.create_client(RunAttempt, '/cell_1/run_attempt')
+    first, second = (call(client, RunAttempt.Request(sequence=sequence(seed=11))).result
+                     for _ in range(2))
+    assert (first.outcome, first.time_s, first.mean_force_n, first.peak_force_n) == (
+        second.outcome, second.time_s, second.mean_force_n, second.peak_force_n)
+
+
+def test_the_wrist_wrench_streams_at_its_rate_when_switched_on(in_process):
+    in_process.add(Controller, namespace='cell_3', parameters={'wrench_rate_hz': 50.0})
+    probe = in_process.plain_node('probe')
+    wrenches = Inbox(probe, WrenchStamped, '/cell_3/wrench', qos_profile_sensor_data)
+    client = probe.create_client(RunAttempt, '/cell_3/run_attempt')
+    result = call(client, RunAttempt.Request(sequence=sequence())).result
+    assert result.outcome == TrialResult.SUCCESS, result.detail
+    # Best effort, as sensor streams are: a burst faster than real time may drop some.
+    received = wrenches.wait_for(5)
+    assert received[0].header.frame_id == 'cell_3/tool0'
+    assert max(abs(w.wrench.force.z) for w in received) > 1.0  # it pressed on something
+
+
+def test_cells_in_separate_processes_answer_on_topic_and_service(processes, in_process):
+    for name in ('cell_1', 'cell_2'):
+        processes.start(name, 'controller', namespace=name)
+    probe = in_process.plain_node('probe')
+    inbox = Inbox(probe, TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    publisher = probe.create_publisher(GeneSequence, '/cell_2/gene_sequence', TRIAL_QOS)
+    wait_for_subscriber(publisher, timeout_s=60.0)
+    publisher.publish(sequence(trial_id='over-dds'))
+    (result,) = inbox.wait_for(1, where=lambda m: m.trial_id == 'over-dds')
+    assert result.cell_id == 'cell_2' and result.outcome == TrialResult.SUCCESS
+    client = probe.create_client(RunAttempt, '/cell_1/run_attempt')
+    answer = call(client, RunAttempt.Request(sequence=sequence(genes=[0.0] * 20)))
+    assert answer.result.cell_id == 'cell_1'
+    assert answer.result.outcome == TrialResult.INVALID_PARAMETERS
