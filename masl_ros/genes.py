@@ -110,20 +110,28 @@ class Stage:
     params: dict
 
 
+def _allowed_primitives():
+    return ', '.join(f'{int(p)} ({p.name.lower()})' for p in Primitive)
+
+
 def _parse_stage(number, values):
     where = f'stage {number}'
-    code = values[0]
+    code = float(values[0])
     if code not in {float(p) for p in Primitive}:
-        raise GeneError(f'{where} element 0 (primitive id) = {code!r}: unknown; allowed '
-                        + ', '.join(f'{int(p)} ({p.name.lower()})' for p in Primitive))
+        problem = 'is not finite' if not math.isfinite(code) else 'is unknown'
+        raise GeneError(f'{where} element 0 (primitive id) = {code!r} {problem}; allowed '
+                        + _allowed_primitives())
     primitive = Primitive(int(code))
     lo, hi = stage_bounds(primitive)
     names = {element.index: element.name for element in LAYOUT[primitive]}
     for index in range(1, STAGE_LENGTH):
-        if not lo[index] <= values[index] <= hi[index]:
+        value = float(values[index])
+        if not lo[index] <= value <= hi[index]:
             name = names.get(index, 'reserved' if index >= USED_LENGTH else 'unused')
-            raise GeneError(f'{where} element {index} ({name}) = {values[index]!r} outside '
-                            f'[{lo[index]:g}, {hi[index]:g}] for {primitive.name.lower()}')
+            problem = 'is not finite' if not math.isfinite(value) else 'is out of range'
+            raise GeneError(f'{where} element {index} ({name}) = {value!r} {problem}; '
+                            f'allowed [{lo[index]:g}, {hi[index]:g}] for '
+                            f'{primitive.name.lower()}')
     params = {element.name: float(values[element.index]) for element in LAYOUT[primitive]}
     _check_consistency(where, primitive, params)
     return Stage(primitive, params)
@@ -131,30 +139,33 @@ def _parse_stage(number, values):
 
 def _check_consistency(where, primitive, params):
     if primitive is Primitive.LINEAR_MOVE:
-        norm = math.hypot(params['direction_x'], params['direction_y'], params['direction_z'])
+        direction = [params[f'direction_{axis}'] for axis in 'xyz']
+        norm = math.hypot(*direction)
         if norm < MIN_DIRECTION_NORM:
-            raise GeneError(f'{where} elements 6-8 (direction) have norm {norm:g}; '
-                            f'need >= {MIN_DIRECTION_NORM}')
+            raise GeneError(f'{where} elements 6-8 (direction_x, direction_y, direction_z) = '
+                            f'({", ".join(repr(v) for v in direction)}) have norm {norm:g}; '
+                            f'allowed norm >= {MIN_DIRECTION_NORM:g}')
     elif params['force_limit_n'] <= params['force_n']:
-        raise GeneError(f'{where} element 3 (force_limit_n) = {params["force_limit_n"]:g} '
-                        f'must exceed element 1 (force_n) = {params["force_n"]:g}')
+        high = stage_bounds(primitive)[1][3]
+        raise GeneError(f'{where} element 3 (force_limit_n) = {params["force_limit_n"]!r} '
+                        f'must exceed element 1 (force_n) = {params["force_n"]!r}; allowed '
+                        f'({params["force_n"]:g}, {high:g}] for {primitive.name.lower()}')
 
 
 def validate_genes(genes):
     """Return the list of :class:`Stage` of a gene vector, or raise :class:`GeneError`.
 
     Rejects a length that is not a positive multiple of 20, non-finite values,
-    unknown primitive ids and values outside their element's range.
+    unknown primitive ids and values outside their element's range; the message
+    names the stage, the element (index and name), the value and what is allowed.
     """
-    values = np.asarray(genes, dtype=float).ravel()
+    try:
+        values = np.asarray(genes, dtype=float).ravel()
+    except (TypeError, ValueError) as error:
+        raise GeneError(f'gene vector is not an array of floats: {error}') from None
     if values.size == 0 or values.size % STAGE_LENGTH:
         raise GeneError(f'gene vector has {values.size} elements; need a positive multiple '
                         f'of {STAGE_LENGTH} (one stage = {STAGE_LENGTH} floats)')
-    bad = np.flatnonzero(~np.isfinite(values))
-    if bad.size:
-        index = int(bad[0])
-        raise GeneError(f'stage {index // STAGE_LENGTH} element {index % STAGE_LENGTH} = '
-                        f'{values[index]!r} is not finite')
     return [_parse_stage(number, values[start:start + STAGE_LENGTH])
             for number, start in enumerate(range(0, values.size, STAGE_LENGTH))]
 

@@ -56,24 +56,40 @@ def _reference_with(index, value):
     return genes
 
 
-@pytest.mark.parametrize('genes, words', [
-    (np.zeros(19), ['19 elements', 'multiple of 20']),
-    (np.zeros(0), ['0 elements']),
-    (_reference_with(7, math.nan), ['element 7', 'not finite']),
-    (_reference_with(2, math.inf), ['element 2', 'not finite']),
-    (_reference_with(0, 7.0), ['element 0', 'unknown', '1 (spiral_search)']),
-    (_reference_with(0, 1.5), ['element 0', 'unknown']),
-    (_reference_with(6, 0.5), ['element 6 (radius_m)', '0.5', '[0.0005, 0.02]']),
-    (_reference_with(1, -1.0), ['element 1 (force_n)', '[1, 40]']),
-    (_reference_with(17, 1.0), ['element 17 (reserved)', '[0, 0]']),
-    (_reference_with(12, 1.0), ['element 12 (unused)']),
-    (_reference_with(3, 5.0), ['force_limit_n', 'must exceed', 'force_n']),
+@pytest.mark.parametrize('genes, message', [
+    (np.zeros(19), 'gene vector has 19 elements; need a positive multiple of 20'),
+    (np.zeros(0), 'gene vector has 0 elements'),
+    (['a'] * 20, 'gene vector is not an array of floats'),
+    (np.r_[math.nan, np.zeros(19)],
+     'stage 0 element 0 (primitive id) = nan is not finite; allowed 1 (spiral_search), '
+     '2 (linear_move), 3 (radial_search)'),
+    (_reference_with(0, 7.0), 'stage 0 element 0 (primitive id) = 7.0 is unknown; allowed 1 '),
+    (_reference_with(0, 1.5), 'element 0 (primitive id) = 1.5 is unknown'),
+    (_reference_with(7, math.nan),
+     'stage 0 element 7 (speed_m_s) = nan is not finite; allowed [0.001, 0.05] for '
+     'spiral_search'),
+    (_reference_with(2, math.inf), 'element 2 (timeout_s) = inf is not finite; allowed [0.1, 30]'),
+    (_reference_with(6, 0.5),
+     'stage 0 element 6 (radius_m) = 0.5 is out of range; allowed [0.0005, 0.02] for '
+     'spiral_search'),
+    (_reference_with(1, -1.0), 'element 1 (force_n) = -1.0 is out of range; allowed [1, 40]'),
+    (_reference_with(17, 1.0), 'element 17 (reserved) = 1.0 is out of range; allowed [0, 0]'),
+    (_reference_with(12, 1.0), 'element 12 (unused) = 1.0 is out of range; allowed [0, 0]'),
+    (_reference_with(3, 5.0),
+     'stage 0 element 3 (force_limit_n) = 5.0 must exceed element 1 (force_n) = 5.0; '
+     'allowed (5, 150] for spiral_search'),
 ])
-def test_validator_rejects_bad_vectors_with_a_reason(genes, words):
+def test_validator_rejects_bad_vectors_naming_element_value_and_allowed_range(genes, message):
     with pytest.raises(GeneError) as error:
         validate_genes(genes)
-    for word in words:
-        assert word in str(error.value)
+    assert message in str(error.value)
+
+
+def test_values_in_reasons_are_plain_numbers_not_numpy_reprs():
+    genes = np.float32(_reference_with(6, 0.5))
+    with pytest.raises(GeneError) as error:
+        validate_genes(genes)
+    assert 'np.' not in str(error.value) and '= 0.5 ' in str(error.value)
 
 
 def test_a_bad_second_stage_is_named():
@@ -85,7 +101,8 @@ def test_a_bad_second_stage_is_named():
 def test_linear_move_needs_a_direction():
     genes = stage_genes(Primitive.LINEAR_MOVE, stop_force_n=5, timeout_s=2, force_limit_n=50,
                         torque_limit_nm=2, distance_m=0.01, speed_m_s=0.01)
-    with pytest.raises(GeneError, match='direction'):
+    with pytest.raises(GeneError, match=r'elements 6-8 \(direction_x, direction_y, '
+                       r'direction_z\) = \(0.0, 0.0, 0.0\) have norm 0; allowed norm >= 0.1'):
         validate_genes(genes)
 
 
