@@ -1,0 +1,213 @@
+"""The GA driver over real DDS: runs on two cells, survives kill -9, refuses bad input."""
+
+import json
+import math
+import signal
+import sqlite3
+import subprocess
+
+import numpy as np
+import pytest
+from rcl_interfaces.msg import Log
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from graph_helpers import Inbox, wait_for_subscriber
+from masl_interfaces.msg import TrialResult
+from masl_ros.gene_space import GAConfig
+from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.ga_driver import GaDriver
+from masl_ros.nodes.graph import local_ros_environment, ProcessGraph, wait_until
+from masl_ros.nodes.parameters import ParameterError
+from masl_ros.runner import resume_ga, run
+from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
+from masl_ros.studies import valve_body_ga_parameters
+
+pytestmark = [pytest.mark.graph, pytest.mark.physics]
+
+TASK = 'valve_body'
+FRESH_SEEDS = range(10_000, 10_020)   # start uncertainties no run below ever draws
+
+
+def small_run(**sizes) -> dict:
+    """Return ga_driver overrides of a reduced valve-body run (study genes, small counts)."""
+    return {'n_clans': 2, 'n_children': 5, 'n_repeats': 2, 'n_generations': 5, 'seed': 1,
+            **sizes}
+
+
+def ga_config(overrides: dict) -> GAConfig:
+    """Return the GAConfig the driver builds from ``overrides`` on its default genes."""
+    study = valve_body_ga_parameters()
+    counts = {k: overrides[k]
+              for k in ('n_clans', 'n_children', 'n_repeats', 'n_generations', 'seed')}
+    return GAConfig(lo=study['lo'], hi=study['hi'], mutable=study['mutable'],
+                    sigma0=study['sigma0'], grandparent=study['grandparent'], **counts)
+
+
+def committed(path, run_id: str) -> dict:
+    """Read the committed attempts of ``run_id`` without writing: key -> full row."""
+    try:
+        with sqlite3.connect(f'file:{path}?mode=ro', uri=True) as db:
+            rows = db.execute('SELECT * FROM attempts WHERE run_id = ?', (run_id,)).fetchall()
+    except sqlite3.OperationalError:   # no file or no schema yet
+        return {}
+    return {(row[0], row[1], row[2]): row for row in rows}
+
+
+def cells_used(path, run_id: str) -> set:
+    with sqlite3.connect(f'file:{path}?mode=ro', uri=True) as db:
+        return {cell for (cell,) in db.execute(
+            'SELECT DISTINCT cell_id FROM attempts WHERE run_id = ?', (run_id,))}
+
+
+def every_key(run_id: str, config: GAConfig) -> set:
+    return {(run_id, f'g{g}-c{c}-m{m}', r) for g in range(config.n_generations)
+            for c in range(config.n_clans) for m in range(config.n_children + 1)
+            for r in range(config.n_repeats)}
+
+
+def expected_time_s(cell: Cell, genes, t_max_s: float = 10.0) -> float:
+    """Mean time over fresh start uncertainties; a failed attempt counts as t_max_s."""
+    results = [cell.run_attempt(genes, seed) for seed in FRESH_SEEDS]
+    return float(np.mean([r.time_s if r.succeeded else t_max_s for r in results]))
+
+
+def test_two_cell_processes_improve_the_best_clan_and_store_each_attempt_once(
+        processes, in_process, tmp_path):
+    for name in ('cell_1', 'cell_2'):
+        processes.start(name, 'controller', namespace='/' + name)
+    overrides = small_run()
+    store_path = str(tmp_path / 'trials.db')
+    driver = in_process.add(GaDriver, parameters={
+        'run_id': 'two_cells', 'store_path': store_path, **overrides})
+    wait_until(lambda: driver.ga.done, 240.0, 'the two-cell run to finish')
+
+    config = ga_config(overrides)
+    assert set(committed(store_path, 'two_cells')) == every_key('two_cells', config)
+    assert cells_used(store_path, 'two_cells') == {'cell_1', 'cell_2'}
+    history = driver.ga.history
+    assert len(history) == config.n_generations
+    # Generation 0: every clan's parent is the grandparent (each on its own seeds).
+    grandparent_time_s = np.mean([c.parent_mean_time_s for c in history[0].clans])
+    assert history[-1].best_clan.best_mean_time_s < grandparent_time_s
+    # Not only the winner's luck: the evolved genes are faster on unseen start offsets.
+    cell = Cell(task=TASK)
+    try:
+        assert expected_time_s(cell, driver.ga.best_genes) < expected_time_s(
+            cell, config.grandparent)
+    finally:
+        cell.close()
+
+
+def test_a_driver_killed_mid_run_resumes_to_the_uninterrupted_result(processes, tmp_path):
+    processes.start('cell_1', 'controller', namespace='/cell_1')
+    overrides = small_run(n_children=4, n_generations=4, seed=3)
+    config = ga_config(overrides)
+    store_path = str(tmp_path / 'trials.db')
+    parameters = {'run_id': 'resumed', 'store_path': store_path, 'exit_when_done': True,
+                  **overrides}
+    processes.start('driver', 'ga_driver', parameters=parameters)
+    wait_until(lambda: len(committed(store_path, 'resumed')) >= config.n_attempts // 3,
+               180.0, 'a third of the attempts committed')
+    processes.stop('driver', signal.SIGKILL)
+    before_kill = committed(store_path, 'resumed')
+    assert 0 < len(before_kill) < config.n_attempts
+
+    resumed = processes.start('driver_resumed', 'ga_driver', parameters=parameters)
+    wait_until(lambda: resumed.poll() is not None, 180.0, 'the resumed driver to exit')
+    assert resumed.returncode == 0, open(processes.log_path('driver_resumed')).read()
+
+    after = committed(store_path, 'resumed')
+    assert set(after) == every_key('resumed', config)        # each attempt exactly once
+    assert {key: after[key] for key in before_kill} == before_kill   # none lost or re-run
+    with TrialStore(store_path) as store:
+        ga, _ = resume_ga(store, 'resumed', config, task=TASK)
+    cell = Cell(task=TASK)
+    try:
+        with TrialStore(tmp_path / 'reference.db') as reference_store:
+            reference = run(reference_store, 'resumed', config,
+                            lambda attempt: cell.run_attempt(attempt.genes, attempt.seed),
+                            task=TASK).ga
+    finally:
+        cell.close()
+    np.testing.assert_array_equal(ga.parents, reference.parents)
+    assert [s.to_dict() for s in ga.history] == [s.to_dict() for s in reference.history]
+
+
+@pytest.fixture
+def idle_driver(in_process, tmp_path):
+    """Start a driver whose only cell never appears (nothing is sent); add a probe."""
+    store_path = str(tmp_path / 'trials.db')
+    driver = in_process.add(GaDriver, parameters={
+        'run_id': 'bad_input', 'store_path': store_path, 'cells': ['nobody'], **small_run()})
+    probe = in_process.plain_node('probe')
+    rosout_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    logs = Inbox(probe, Log, '/rosout', rosout_qos)
+    publisher = probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    wait_for_subscriber(publisher)
+    return driver, publisher, logs, store_path
+
+
+def result(outcome=TrialResult.SUCCESS, time_s=1.5):
+    return TrialResult(run_id='bad_input', trial_id='g0-c0-m0', repeat_index=0,
+                       cell_id='probe', task=TASK, outcome=outcome, time_s=time_s,
+                       mean_force_n=4.0, peak_force_n=6.0, stages_completed=1)
+
+
+def test_a_malformed_result_is_logged_and_dropped_without_touching_the_store(idle_driver):
+    driver, publisher, logs, store_path = idle_driver
+    publisher.publish(result(outcome=99))
+    publisher.publish(result(time_s=math.nan))
+    publisher.publish(result())   # the same attempt, well formed: it still counts
+    wait_until(lambda: len(committed(store_path, 'bad_input')) == 1, 30.0,
+               'the well-formed result committed')
+    (row,) = committed(store_path, 'bad_input').values()
+    assert row[13] == 1.5   # time_s of the well-formed result, not the NaN one
+    dropped = logs.wait_for(2, 10.0, where=lambda m: m.name == driver.get_logger().name
+                            and 'dropped malformed result' in m.msg)
+    assert '99 is not a valid Outcome' in dropped[0].msg
+    assert 'g0-c0-m0' in dropped[1].msg
+
+
+def gene_vector(name: str, changes: dict) -> list:
+    values = valve_body_ga_parameters()[name].tolist()
+    for index, value in changes.items():
+        values[index] = value
+    return values
+
+
+INCONSISTENT = {   # force_n (1), speed (7) and turns (8) of the study's spiral stage
+    'gene_lo': gene_vector('lo', {1: 45.0}),
+    'sigma0': gene_vector('sigma0', {7: 0.5}),
+    'grandparent': gene_vector('grandparent', {8: 25.0}),
+}
+INCONSISTENT_PROBLEMS = ['bound of element 1: lo 45.0 > hi 40.0',
+                         'sigma0 of mutable element 7 is 0.5, larger than its range',
+                         'grandparent element 8 is 25.0, outside its bounds [0.5, 20.0]']
+
+
+@pytest.mark.parametrize('overrides, problems', [
+    (INCONSISTENT, INCONSISTENT_PROBLEMS),
+    ({'mutable': [True] * 19}, ['mutable has 19 elements, expected 20']),
+    ({'n_clans': 0}, ['n_clans']),
+], ids=['bounds-sigma-grandparent', 'mask-length', 'zero-clans'])
+def test_inconsistent_parameters_stop_the_driver_naming_each_problem(
+        in_process, tmp_path, overrides, problems):
+    store_path = tmp_path / 'trials.db'
+    with pytest.raises(ParameterError) as error:
+        in_process.add(GaDriver, parameters={'store_path': str(store_path), **overrides})
+    for problem in problems:
+        assert problem in str(error.value)
+    assert not store_path.exists()
+
+
+def test_the_installed_driver_exits_2_with_the_problems_on_stderr(ros_domain, tmp_path):
+    params_file = tmp_path / 'bad.yaml'   # JSON is YAML
+    params_file.write_text(json.dumps({'ga_driver': {'ros__parameters': {
+        'store_path': str(tmp_path / 'trials.db'), **INCONSISTENT}}}))
+    finished = subprocess.run(
+        [ProcessGraph.executable('ga_driver'), '--ros-args', '--params-file', str(params_file)],
+        env=local_ros_environment(ros_domain), capture_output=True, text=True, timeout=120)
+    assert finished.returncode == 2, finished.stderr
+    for problem in INCONSISTENT_PROBLEMS:
+        assert problem in finished.stderr
