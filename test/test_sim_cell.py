@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from masl_ros.genes import valve_body_reference_genes
+from masl_ros.genes import Primitive, stage_genes, valve_body_reference_genes
 from masl_ros.sim.cell import Cell, CellState
 from masl_ros.trial import Outcome
 
@@ -59,3 +59,25 @@ def test_two_cells_in_one_process_do_not_interfere(cell):
         assert other.run_attempt(genes, 3) == expected
     finally:
         other.close()
+
+
+def test_a_joint_target_beyond_its_limit_stops_the_attempt_with_error_and_says_which(cell):
+    # Three half-turn spins of the tool add up to 3 pi rad on joint 6 (limit 400 deg).
+    spin = stage_genes(Primitive.LINEAR_MOVE, stop_force_n=50.0, timeout_s=5.0,
+                       force_limit_n=100.0, torque_limit_nm=5.0, direction_z=-1.0,
+                       distance_m=0.005, speed_m_s=0.005, rotation_rad=np.pi)
+    result = cell.run_attempt(np.concatenate([spin] * 3), 0)
+    assert result.outcome is Outcome.ERROR
+    assert result.stages_completed == 2
+    assert result.detail.startswith('stage 2: joint limit: joint_6 target 6.98')
+    assert 'outside its limits [-6.981, 6.981] rad' in result.detail
+    assert result.time_s > 2.0
+
+
+def test_a_task_starting_the_part_in_contact_is_refused():
+    touching = Cell(task='valve_body', approach_gap_m=-0.0005)
+    try:
+        with pytest.raises(RuntimeError, match='in contact.*free space'):
+            touching.run_attempt(valve_body_reference_genes(), 0)
+    finally:
+        touching.close()

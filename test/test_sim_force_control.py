@@ -18,11 +18,16 @@ def flat_cell():
     cell.close()
 
 
+def _spiral_press(force_n, force_limit_n, torque_limit_nm, timeout_s=1.5):
+    """Return a spiral too small to move (r 0.5 mm): it only presses on the flat top."""
+    return stage_genes(Primitive.SPIRAL_SEARCH, force_n=force_n, timeout_s=timeout_s,
+                       force_limit_n=force_limit_n, torque_limit_nm=torque_limit_nm,
+                       depth_m=0.03, radius_m=0.0005, speed_m_s=0.001, turns=20.0)
+
+
 def _press(cell, force_n):
-    """Press on the flat top with a spiral too small to move (r 0.5 mm); return (t, Fz)."""
-    genes = stage_genes(Primitive.SPIRAL_SEARCH, force_n=force_n, timeout_s=1.5,
-                        force_limit_n=100.0, torque_limit_nm=5.0, depth_m=0.03,
-                        radius_m=0.0005, speed_m_s=0.001, turns=20.0)
+    """Press on the flat top with a force limit far above the touch-down; return (t, Fz)."""
+    genes = _spiral_press(force_n, force_limit_n=100.0, torque_limit_nm=5.0)
     samples = []
     result = cell.run_attempt(genes, 0, on_tick=lambda state: samples.append(
         (state.time_s, state.wrench_tool[2])))
@@ -47,6 +52,54 @@ def test_sensor_reads_zero_in_free_space_after_the_tare(flat_cell):
     assert result.outcome is Outcome.SEARCH_EXHAUSTED   # moved up and away: not assembled
     # Only the tool's inertia as the move starts: below the Gamma's 1/40 N resolution x 4.
     assert np.max(np.abs(wrenches)) < 0.1
+
+
+def test_first_stage_tares_in_free_space_whatever_the_previous_zero(flat_cell):
+    flat_cell.sensor.bias[:] = 7.0   # as if an earlier attempt had tared somewhere odd
+    wrenches = []
+    flat_cell.run_attempt(_spiral_press(5.0, force_limit_n=100.0, torque_limit_nm=5.0), 0,
+                          on_tick=lambda s: wrenches.append(s.wrench_tool))
+    np.testing.assert_allclose(wrenches[0], np.zeros(6), atol=1e-9)
+    tool_weight_n = 0.137 * 9.81
+    assert flat_cell.sensor.bias[2] == pytest.approx(-tool_weight_n, rel=0.01)
+
+
+def test_a_stage_starting_in_contact_keeps_the_previous_zero(flat_cell):
+    touch = stage_genes(Primitive.LINEAR_MOVE, stop_force_n=3.0, timeout_s=2.0,
+                        force_limit_n=60.0, torque_limit_nm=5.0, direction_z=1.0,
+                        distance_m=0.01, speed_m_s=0.005)
+    genes = np.concatenate([touch, _spiral_press(5.0, force_limit_n=100.0,
+                                                 torque_limit_nm=5.0, timeout_s=0.3)])
+    forces_n = []
+    result = flat_cell.run_attempt(genes, 0, on_tick=lambda s: forces_n.append(
+        s.wrench_tool[2]))
+    assert result.stages_completed == 1 and result.outcome is Outcome.TIMEOUT
+    stop_tick = int(np.flatnonzero(np.array(forces_n) >= 3.0)[0])
+    # Re-taring in contact would read 0 here; the kept zero reads the contact force.
+    assert forces_n[stop_tick + 1] > 3.0
+
+
+def test_force_supervision_ends_a_hard_touch_down_with_force_limit(flat_cell):
+    # Touch-down at F/D = 8 mm/s peaks near 20 N; a limit just above 5 N trips on it.
+    result = flat_cell.run_attempt(_spiral_press(5.0, force_limit_n=6.0,
+                                                 torque_limit_nm=5.0), 0)
+    assert result.outcome is Outcome.FORCE_LIMIT
+    assert result.detail.startswith('stage 0: force ')
+    assert result.detail.endswith('N exceeds the limit 6 N')
+
+
+def test_torque_supervision_ends_a_dragged_touch_down_with_force_limit(flat_cell):
+    # A 20 N press while spiralling at 20 mm/s: friction (0.3 x 20 N) on the plug tip
+    # is a moment at the wrist sensor of about 0.3-0.6 N·m.
+    genes = stage_genes(Primitive.SPIRAL_SEARCH, force_n=20.0, timeout_s=1.0,
+                        force_limit_n=150.0, torque_limit_nm=0.2, depth_m=0.03,
+                        radius_m=0.01, speed_m_s=0.02, turns=3.0)
+    result = flat_cell.run_attempt(genes, 0)
+    assert result.outcome is Outcome.FORCE_LIMIT
+    assert result.detail.startswith('stage 0: torque ')
+    assert result.detail.endswith('N·m exceeds the limit 0.2 N·m')
+    genes[4] = 5.0   # torque_limit_nm
+    assert flat_cell.run_attempt(genes, 0).outcome is Outcome.TIMEOUT
 
 
 def test_force_supervision_stops_a_primitive_over_its_limit(flat_cell):

@@ -75,7 +75,11 @@ class Cell:
             self.client = None
 
     def reset(self, rng):
-        """Restore the initial scene and put the tool at this attempt's start pose."""
+        """Restore the initial scene and put the tool at this attempt's start pose.
+
+        The start pose must be in free space, so that the first stage tares the sensor
+        on the tool weight alone; a task that starts the part in contact is refused.
+        """
         pybullet.restoreState(self._initial_state, physicsClientId=self.client)
         start = self.robot.chain.inverse(self.task.start_pose(rng), self.home_joints_rad,
                                          iterations=10)
@@ -83,6 +87,9 @@ class Cell:
         self._joints_rad = start
         self._target = self.robot.chain.forward(start)
         self._step()
+        if self._in_contact():
+            raise RuntimeError(f'task {self.task.name!r} starts the part in contact; the '
+                               'start pose must be in free space to tare the F/T sensor')
 
     def run_attempt(self, genes, seed, on_tick=None):
         """Run one attempt of ``genes`` from the start uncertainty of ``seed``.
@@ -167,10 +174,10 @@ class Cell:
         torque_nm = float(np.linalg.norm(wrench[3:]))
         self._forces_n.append(float(wrench[2]))
         if force_n > params['force_limit_n']:
-            raise _StageEnd(Outcome.FORCE_LIMIT, f'force {force_n:.1f} N exceeds the limit '
+            raise _StageEnd(Outcome.FORCE_LIMIT, f'force {force_n:.3f} N exceeds the limit '
                                                  f'{params["force_limit_n"]:g} N')
         if torque_nm > params['torque_limit_nm']:
-            raise _StageEnd(Outcome.FORCE_LIMIT, f'torque {torque_nm:.2f} N·m exceeds the '
+            raise _StageEnd(Outcome.FORCE_LIMIT, f'torque {torque_nm:.3f} N·m exceeds the '
                                                  f'limit {params["torque_limit_nm"]:g} N·m')
 
     def _command(self, start, reference):
@@ -183,10 +190,14 @@ class Cell:
         robot = self.robot
         outside = np.flatnonzero((joints < robot.lower_rad) | (joints > robot.upper_rad))
         if outside.size:
+            # The IRC5 stops the program on a joint out of range (position supervision);
+            # none of the paper's failures (time, force, pattern) fits, so it is ERROR.
             k = int(outside[0])
-            raise _StageEnd(Outcome.ERROR, f'{robot.joint_names[k]} target {joints[k]:.3f} rad '
-                                           f'outside [{robot.lower_rad[k]:.3f}, '
-                                           f'{robot.upper_rad[k]:.3f}]')
+            raise _StageEnd(Outcome.ERROR, f'joint limit: {robot.joint_names[k]} target '
+                                           f'{joints[k]:.3f} rad is outside its limits '
+                                           f'[{robot.lower_rad[k]:.3f}, '
+                                           f'{robot.upper_rad[k]:.3f}] rad; the controller '
+                                           f'stopped the arm before it')
         robot.command(joints)
         self._joints_rad = joints
         self._target = target

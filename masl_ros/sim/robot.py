@@ -9,8 +9,18 @@ import pybullet
 
 from masl_ros.sim.kinematics import SerialChain
 
-URDF_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
-    os.path.abspath(__file__)))), 'urdf')
+
+def _urdf_dir():
+    """Return the robot description folder: the source tree's, else the installed share."""
+    package_parent = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    source = os.path.join(package_parent, 'urdf')
+    # Installed: <prefix>/lib/pythonX.Y/site-packages/masl_ros -> <prefix>/share/masl_ros/urdf.
+    prefix = os.path.dirname(os.path.dirname(os.path.dirname(package_parent)))
+    installed = os.path.join(prefix, 'share', 'masl_ros', 'urdf')
+    return source if os.path.isdir(source) else installed
+
+
+URDF_DIR = _urdf_dir()
 ARM_URDF = os.path.join(URDF_DIR, 'irb140.urdf')
 ARM_JOINTS = tuple(f'joint_{i}' for i in range(1, 7))
 SENSOR_JOINT = 'ft_sensor_joint'
