@@ -1,0 +1,127 @@
+"""The model node's services over real DDS: honest when untrained, scores and Q once trained."""
+
+import math
+
+import numpy as np
+import pytest
+
+from graph_helpers import call, wait_for_subscriber
+from masl_interfaces.msg import TrialResult
+from masl_interfaces.srv import GetQuality, Predict
+from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.graph import wait_until
+from masl_ros.nodes.model import Model
+from masl_ros.studies import valve_body_ga_parameters
+
+pytestmark = pytest.mark.graph
+
+MIN_SEQUENCES = 4
+REPEATS = 2
+STUDY = valve_body_ga_parameters()
+
+
+def valve_body_genes(rng, n):
+    """Return ``n`` valid valve-body sequences: the grandparent with its mutable genes redrawn."""
+    genes = np.tile(STUDY['grandparent'], (n, 1))
+    mutable = STUDY['mutable']
+    genes[:, mutable] = rng.uniform(STUDY['lo'][mutable], STUDY['hi'][mutable],
+                                    size=(n, int(mutable.sum())))
+    return genes
+
+
+def predict_request(genes):
+    return Predict.Request(gene_length=genes.shape[1], genes=genes.ravel().tolist())
+
+
+def model_clients(node):
+    return (node.create_client(Predict, '/model/predict'),
+            node.create_client(GetQuality, '/model/get_quality'))
+
+
+def train(node, predict):
+    """Publish successful attempts of MIN_SEQUENCES sequences and wait for the first fit."""
+    rng = np.random.default_rng(3)
+    publisher = node.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    wait_for_subscriber(publisher)
+    for index, genes in enumerate(valve_body_genes(rng, MIN_SEQUENCES)):
+        for repeat in range(REPEATS):
+            publisher.publish(TrialResult(
+                run_id='spec', trial_id=f'synthetic-{index}', repeat_index=repeat,
+                stage_count=1, task='valve_body', outcome=TrialResult.SUCCESS,
+                time_s=float(rng.uniform(1.0, 8.0)), mean_force_n=float(rng.uniform(2.0, 20.0)),
+                genes=genes.tolist()))
+    probe = predict_request(valve_body_genes(rng, 1))
+    wait_until(lambda: call(predict, probe).success, 60.0, 'the model to fit')
+
+
+@pytest.fixture
+def model(in_process):
+    """One model node needing MIN_SEQUENCES sequences, and a probe node with its clients."""
+    in_process.add(Model, parameters={'min_sequences': MIN_SEQUENCES})
+    probe = in_process.plain_node('probe')
+    return probe, *model_clients(probe)
+
+
+def test_untrained_predict_says_so_and_names_the_sample_count(model):
+    _, predict, _ = model
+    answer = call(predict, predict_request(valve_body_genes(np.random.default_rng(0), 3)))
+    assert not answer.success and not answer.trained
+    assert list(answer.scores) == []
+    assert 'not trained: 0 attempts' in answer.message
+    assert f'{MIN_SEQUENCES} sequences needed' in answer.message
+
+
+def test_untrained_quality_says_so_and_names_the_sample_count(model):
+    _, _, get_quality = model
+    answer = call(get_quality, GetQuality.Request())
+    assert not answer.success and not answer.trained
+    assert 'not trained: 0 attempts' in answer.message
+    assert answer.quality == 0.0 and answer.n_samples == 0
+
+
+@pytest.mark.parametrize('n_genes, gene_length', [(25, 20), (20, 0)])
+def test_predict_with_genes_not_splitting_into_candidates_names_the_numbers(
+        model, n_genes, gene_length):
+    _, predict, _ = model
+    answer = call(predict, Predict.Request(gene_length=gene_length, genes=[1.0] * n_genes))
+    assert not answer.success
+    assert list(answer.scores) == []
+    assert f'{n_genes} genes' in answer.message
+    assert f'gene_length {gene_length}' in answer.message
+
+
+def test_trained_predict_scores_every_candidate(model):
+    probe, predict, _ = model
+    train(probe, predict)
+    answer = call(predict, predict_request(valve_body_genes(np.random.default_rng(1), 7)))
+    assert answer.success and answer.trained, answer.message
+    assert len(answer.scores) == 7
+    assert all(math.isfinite(score) for score in answer.scores)
+    assert answer.n_sequences == MIN_SEQUENCES
+
+
+def test_trained_quality_has_components_in_the_unit_interval_and_q_their_product(model):
+    probe, predict, get_quality = model
+    train(probe, predict)
+    answer = call(get_quality, GetQuality.Request(grid_step=0.25))
+    assert answer.success and answer.trained, answer.message
+    assert answer.n_sequences == MIN_SEQUENCES
+    # The first fit starts on the first attempt of the last sequence; later repeats may miss it.
+    assert (MIN_SEQUENCES - 1) * REPEATS + 1 <= answer.n_samples <= MIN_SEQUENCES * REPEATS
+    components = (answer.fitness, answer.horizontal_score, answer.frequency_score)
+    assert all(0.0 <= value <= 1.0 for value in components)
+    assert answer.quality == pytest.approx(math.prod(components))
+    assert list(answer.mutable_axes) == np.flatnonzero(STUDY['mutable']).tolist()
+
+
+def test_predict_works_across_processes(processes, in_process):
+    processes.start('model', 'model', parameters={'min_sequences': MIN_SEQUENCES})
+    probe = in_process.plain_node('probe')
+    predict, _ = model_clients(probe)
+    untrained = call(predict, predict_request(valve_body_genes(np.random.default_rng(0), 1)))
+    assert not untrained.success and 'not trained' in untrained.message
+    train(probe, predict)
+    answer = call(predict, predict_request(valve_body_genes(np.random.default_rng(1), 5)))
+    assert answer.success and answer.trained, answer.message
+    assert len(answer.scores) == 5
+    assert all(math.isfinite(score) for score in answer.scores)
