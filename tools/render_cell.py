@@ -4,16 +4,16 @@ import sys
 
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.sim.cell import Cell
-from masl_ros.sim.render import cell_image, save_png
+from masl_ros.sim.render import save_cell_picture
 
 
 def main(path='docs/cell.png'):
-    """Run one reference attempt (the plug ends in the hole) and save the picture."""
+    """Run one reference attempt (the plug ends in the middle hole) and save the picture."""
     cell = Cell(task='valve_body')
-    cell.run_attempt(valve_body_reference_genes(), 0)
-    save_png(cell_image(cell), path)
+    result = cell.run_attempt(valve_body_reference_genes(), 0)
+    save_cell_picture(cell, path, detail_title='valve body: plug in the middle hole (arm hidden)')
     cell.close()
-    print(f'wrote {path}')
+    print(f'wrote {path} after a {result.outcome.name} attempt: {result.detail}')
 
 
 if __name__ == '__main__':

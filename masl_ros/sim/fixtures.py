@@ -33,14 +33,16 @@ def _square_hole_sector(hole_radius_m, cell_half_m, chamfer_m, height_m, angle_0
 
 
 def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, height_m,
-                chamfer_m, margin_m, sectors=16, rgba=(0.55, 0.6, 0.65, 1.0)):
+                chamfer_m, margin_m, sectors=16, rgba=(0.55, 0.6, 0.65, 1.0),
+                floor_rgba=(0.12, 0.12, 0.14, 1.0)):
     """Create a static plate: square cells of side ``2 cell_half_m``, one round hole each.
 
     Holes are ``sectors``-gons whose flat faces lie at ``hole_radius_m`` (a cylinder of that
     radius just fits), bevelled by ``chamfer_m``; under the holes a floor slab stops the part.
     The plate's top is at ``position[2] + height_m``. Every convex piece is its own static
     body, since pybullet sets the collision margin (which inflates hulls) per body only.
-    A visual-only stand fills the space down to the floor. Returns the body ids.
+    The floor slab is dark (``floor_rgba``) so the holes show in a picture. A visual-only
+    stand fills the space down to the floor. Returns the body ids.
     """
     edges = np.linspace(0.0, 2 * np.pi, sectors + 1) + np.pi / sectors
     bodies = []
@@ -65,7 +67,7 @@ def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, h
                                       collisionFramePosition=floor_centre,
                                       physicsClientId=client),
         pybullet.createVisualShape(pybullet.GEOM_BOX, halfExtents=half_extents,
-                                   visualFramePosition=floor_centre, rgbaColor=rgba,
+                                   visualFramePosition=floor_centre, rgbaColor=floor_rgba,
                                    physicsClientId=client)))
     for body in bodies:
         pybullet.changeDynamics(body, -1, collisionMargin=margin_m, physicsClientId=client)
