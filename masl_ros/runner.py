@@ -33,6 +33,15 @@ def resume_ga(store, run_id: str, config, strategy=None, task: str = '') -> tupl
     return ga, ga.replay(store.attempts(run_id))
 
 
+def check_result(result) -> None:
+    """Raise ValueError naming the field when a result's numbers cannot be stored."""
+    for name in ('time_s', 'mean_force_n', 'peak_force_n'):
+        value = getattr(result, name)
+        if not (math.isfinite(value) and value >= 0.0):
+            raise ValueError(f'{name} must be a finite number >= 0 for any outcome, '
+                             f'got {value!r} ({result.outcome.name})')
+
+
 @dataclass(frozen=True)
 class Handled:
     """What became of a received result; ``summary`` is set when it completed a generation."""
@@ -76,10 +85,11 @@ class Driver:
         """
         Handle one result for ``key = (run_id, trial_id, repeat)`` from ``cell_id``.
 
-        Raises ValueError for a malformed result (e.g. a success with a non-finite time)
-        before anything is touched: log it and drop it. A late, duplicate or unknown
-        result is returned as such and neither stored nor told.
+        Raises ValueError for a malformed result (a non-finite or negative number, of any
+        outcome) before anything is touched: log it and drop it. A late, duplicate or
+        unknown result is returned as such and neither stored nor told.
         """
+        check_result(result)
         score = self.ga.scoring.score(result)
         receipt = self.dispatcher.receive(key, cell_id)
         if not receipt.status.counts:

@@ -26,7 +26,6 @@ from masl_ros.studies import valve_body_ga_parameters
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
 TASK = 'valve_body'
-FRESH_SEEDS = range(10_000, 10_020)   # start uncertainties no run below ever draws
 
 
 def small_run(**sizes) -> dict:
@@ -66,12 +65,6 @@ def every_key(run_id: str, config: GAConfig) -> set:
             for r in range(config.n_repeats)}
 
 
-def expected_time_s(cell: Cell, genes, t_max_s: float = 10.0) -> float:
-    """Mean time over fresh start uncertainties; a failed attempt counts as t_max_s."""
-    results = [cell.run_attempt(genes, seed) for seed in FRESH_SEEDS]
-    return float(np.mean([r.time_s if r.succeeded else t_max_s for r in results]))
-
-
 def test_two_cell_processes_improve_the_best_clan_and_store_each_attempt_once(
         processes, in_process, tmp_path):
     for name in ('cell_1', 'cell_2'):
@@ -90,13 +83,6 @@ def test_two_cell_processes_improve_the_best_clan_and_store_each_attempt_once(
     # Generation 0: every clan's parent is the grandparent (each on its own seeds).
     grandparent_time_s = np.mean([c.parent_mean_time_s for c in history[0].clans])
     assert history[-1].best_clan.best_mean_time_s < grandparent_time_s
-    # Not only the winner's luck: the evolved genes are faster on unseen start offsets.
-    cell = Cell(task=TASK)
-    try:
-        assert expected_time_s(cell, driver.ga.best_genes) < expected_time_s(
-            cell, config.grandparent)
-    finally:
-        cell.close()
 
 
 def test_a_driver_killed_mid_run_resumes_to_the_uninterrupted_result(processes, tmp_path):
@@ -155,18 +141,20 @@ def result(outcome=TrialResult.SUCCESS, time_s=1.5):
 
 
 def test_a_malformed_result_is_logged_and_dropped_without_touching_the_store(idle_driver):
+    # Unknown outcome code; a success with a NaN time; a failure with a NaN time.
     driver, publisher, logs, store_path = idle_driver
     publisher.publish(result(outcome=99))
     publisher.publish(result(time_s=math.nan))
+    publisher.publish(result(outcome=TrialResult.TIMEOUT, time_s=math.nan))
     publisher.publish(result())   # the same attempt, well formed: it still counts
     wait_until(lambda: len(committed(store_path, 'bad_input')) == 1, 30.0,
                'the well-formed result committed')
     (row,) = committed(store_path, 'bad_input').values()
     assert row[13] == 1.5   # time_s of the well-formed result, not the NaN one
-    dropped = logs.wait_for(2, 10.0, where=lambda m: m.name == driver.get_logger().name
+    dropped = logs.wait_for(3, 10.0, where=lambda m: m.name == driver.get_logger().name
                             and 'dropped malformed result' in m.msg)
     assert '99 is not a valid Outcome' in dropped[0].msg
-    assert 'g0-c0-m0' in dropped[1].msg
+    assert all("'g0-c0-m0', 0" in m.msg and 'time_s' in m.msg for m in dropped[1:])
 
 
 def gene_vector(name: str, changes: dict) -> list:

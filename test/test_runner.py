@@ -176,11 +176,16 @@ def test_a_restarted_driver_resumes_where_the_killed_one_stopped(tmp_path, store
     np.testing.assert_array_equal(restarted.ga.parents, reference.parents)
 
 
-def test_a_malformed_result_is_refused_before_anything_is_touched(store):
+@pytest.mark.parametrize('broken', [
+    AttemptResult(Outcome.SUCCESS, time_s=float('nan')),
+    AttemptResult(Outcome.TIMEOUT, time_s=float('nan')),   # SQLite would refuse it (NOT NULL)
+    AttemptResult(Outcome.FORCE_LIMIT, time_s=1.0, peak_force_n=float('inf')),
+    AttemptResult(Outcome.SEARCH_EXHAUSTED, time_s=1.0, mean_force_n=-2.0),
+], ids=['success-nan-time', 'timeout-nan-time', 'inf-peak-force', 'negative-force'])
+def test_a_malformed_result_is_refused_before_anything_is_touched(store, broken):
     driver = Driver(store, 'run', CONFIG, cell_ids=['a'])
     [send] = driver.poll(0.0)
-    broken = AttemptResult(Outcome.SUCCESS, time_s=float('nan'))
-    with pytest.raises(ValueError, match='finite time_s'):
+    with pytest.raises(ValueError, match='must be a finite number >= 0 for any outcome'):
         driver.on_result(send.attempt.key, 'a', broken)
     assert store.count('run') == 0 and driver.dispatcher.cells == {'a': True}
     handled = driver.on_result(send.attempt.key, 'a', Bowl()(send.attempt))
