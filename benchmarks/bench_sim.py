@@ -1,20 +1,63 @@
 """Benchmark of the valve-body spiral attempt: wall time, real-time factor and steps/s.
 
-Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N]``. One process, one core.
-Also sweeps the speed levers (control period, solver iterations, time step) so their
-effect can be read as ratios on a busy machine.
+Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N] [--rounds R]`` (one process,
+one core). Prints the machine, the settings, a sweep of the speed levers (control period,
+solver iterations, time step) to read as ratios on a busy machine, and where the time of a
+default attempt goes (cProfile).
 """
 
 import argparse
+import cProfile
+import dataclasses
+import os
+import platform
+import pstats
 import time
+
+import numpy as np
+import pybullet
 
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.sim.cell import Cell, CellSettings
 
+TASK_OPTIONS = {'offset_range_m': 0.003}
+# Where an attempt's wall time goes: (label, function name in the profile, time measure).
+PROFILE_PARTS = (
+    ('physics (stepSimulation)', 'stepSimulation', 'tottime'),
+    ('inverse kinematics (numpy)', 'inverse', 'cumtime'),
+    ('F/T sensor reads', 'sample', 'cumtime'),
+    ('joint servo commands', 'command', 'cumtime'),
+)
+
+
+def cpu_model():
+    """Return the CPU model name from /proc/cpuinfo (or the platform's guess)."""
+    try:
+        with open('/proc/cpuinfo') as cpuinfo:
+            for line in cpuinfo:
+                if line.startswith('model name'):
+                    return line.split(':', 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or 'unknown'
+
+
+def print_machine_and_settings(attempts):
+    """Print the facts a reader needs to compare these numbers with another run."""
+    load = ', '.join(f'{value:.2f}' for value in os.getloadavg())
+    print(f'machine: {cpu_model()}, nproc {os.cpu_count()}, load average {load}')
+    print(f'python {platform.python_version()}, numpy {np.__version__}, pybullet API '
+          f'{pybullet.getAPIVersion()}')
+    genes = valve_body_reference_genes()
+    print(f'task valve_body {TASK_OPTIONS}, reference genes (stage 1) '
+          f'[{", ".join(f"{value:g}" for value in genes[:9])}], seeds 0..{attempts - 1}')
+    print(f'default {CellSettings()}')
+    print()
+
 
 def measure(settings, attempts):
     """Return (wall s per attempt, real-time factor, physics steps/s, success rate)."""
-    cell = Cell(task='valve_body', settings=settings)
+    cell = Cell(task='valve_body', settings=settings, **TASK_OPTIONS)
     genes = valve_body_reference_genes()
     start = time.perf_counter()
     results = [cell.run_attempt(genes, seed) for seed in range(attempts)]
@@ -26,23 +69,66 @@ def measure(settings, attempts):
     return wall_s / attempts, simulated_s / wall_s, steps / wall_s, successes
 
 
+def profile_shares(attempts):
+    """Return [(label, share of wall time)] of a default run, from cProfile."""
+    profiler = cProfile.Profile()
+    profiler.runcall(measure, CellSettings(), attempts)
+    stats = pstats.Stats(profiler).stats
+    total_s = max(entry[3] for entry in stats.values())   # measure()'s cumulative time
+    shares = []
+    for label, name, kind in PROFILE_PARTS:
+        column = 2 if kind == 'tottime' else 3
+        spent_s = sum(entry[column] for (_, _, function), entry in stats.items()
+                      if function in (name, f'<built-in method pybullet.{name}>'))
+        shares.append((label, spent_s / total_s))
+    rest = 1.0 - sum(share for _, share in shares)
+    return shares + [('the rest (Python control loop)', rest)]
+
+
+VARIANTS = (
+    ('default (240 Hz physics, 120 Hz control, 10 iterations)', CellSettings()),
+    ('control 80 Hz', CellSettings(control_period_steps=3)),
+    ('control 240 Hz', CellSettings(control_period_steps=1)),
+    ('solver 5 iterations', CellSettings(solver_iterations=5)),
+    ('solver 50 iterations', CellSettings(solver_iterations=50)),
+    ('physics 480 Hz, control 120 Hz', CellSettings(time_step_s=1 / 480,
+                                                    control_period_steps=4)),
+    ('physics 120 Hz, control 120 Hz', CellSettings(time_step_s=1 / 120,
+                                                    control_period_steps=1)),
+)
+
+
+def changed_settings(settings):
+    """Return the fields of ``settings`` that differ from the default, for the table."""
+    default = dataclasses.asdict(CellSettings())
+    return {key: value for key, value in dataclasses.asdict(settings).items()
+            if value != default[key]}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--attempts', type=int, default=30)
+    parser.add_argument('--attempts', type=int, default=40, help='seeded attempts per run')
+    parser.add_argument('--rounds', type=int, default=3,
+                        help='round-robin repeats of the sweep; the fastest round is shown')
     args = parser.parse_args()
-    variants = [
-        ('default (240 Hz physics, 120 Hz control, 10 iterations)', CellSettings()),
-        ('control 80 Hz', CellSettings(control_period_steps=3)),
-        ('control 240 Hz', CellSettings(control_period_steps=1)),
-        ('solver 5 iterations', CellSettings(solver_iterations=5)),
-        ('solver 50 iterations', CellSettings(solver_iterations=50)),
-        ('physics 480 Hz, control 120 Hz', CellSettings(time_step_s=1 / 480,
-                                                        control_period_steps=4)),
-    ]
+    print_machine_and_settings(args.attempts)
+    best = {}
+    for _ in range(args.rounds):   # interleaved, so a busy spell hits all variants alike
+        for name, settings in VARIANTS:
+            run = measure(settings, args.attempts)
+            best[name] = min(best.get(name, run), run)
+    print(f'fastest of {args.rounds} interleaved rounds of {args.attempts} attempts each')
     print(f'{"variant":58s} {"wall/attempt":>12s} {"RTF":>6s} {"steps/s":>8s} {"success":>7s}')
-    for name, settings in variants:
-        wall_s, rtf, steps_s, success = measure(settings, args.attempts)
-        print(f'{name:58s} {wall_s * 1e3:9.1f} ms {rtf:6.1f} {steps_s:8.0f} {success:7.0%}')
+    for name, settings in VARIANTS:
+        wall_s, rtf, steps_s, success = best[name]
+        changed = changed_settings(settings)
+        print(f'{name:58s} {wall_s * 1e3:9.1f} ms {rtf:6.1f} {steps_s:8.0f} {success:7.0%}'
+              + (f'   {changed}' if changed else ''))
+    print()
+    print(f'where a default attempt spends its wall time (cProfile, {args.attempts} attempts; '
+          'profiling slows it):')
+    for label, share in profile_shares(args.attempts):
+        print(f'  {label:30s} {share:6.1%}')
 
 
 if __name__ == '__main__':
