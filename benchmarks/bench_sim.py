@@ -1,4 +1,5 @@
-"""Benchmark of the valve-body spiral attempt: wall time, real-time factor and steps/s.
+"""
+Benchmark of the valve-body spiral attempt: wall time, real-time factor and steps/s.
 
 Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N] [--rounds R]`` (one process,
 one core). Prints the machine, the settings, a sweep of the speed levers (control period,

@@ -1,4 +1,5 @@
-"""The gene layout: a 20-float stage vector per search primitive, its bounds and validation.
+"""
+The gene layout: a 20-float stage vector per search primitive, its bounds and validation.
 
 A stage is 20 floats: element 0 is the primitive id, elements 1-14 its parameters
 (at most 15 used), 15-19 reserved (must be 0). Stages chain: 60 floats are 3 stages run
@@ -153,7 +154,8 @@ def _check_consistency(where, primitive, params):
 
 
 def validate_genes(genes):
-    """Return the list of :class:`Stage` of a gene vector, or raise :class:`GeneError`.
+    """
+    Return the list of :class:`Stage` of a gene vector, or raise :class:`GeneError`.
 
     Rejects a length that is not a positive multiple of 20, non-finite values,
     unknown primitive ids and values outside their element's range; the message

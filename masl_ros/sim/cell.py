@@ -45,7 +45,8 @@ class _StageEnd(Exception):
 
 
 class Cell:
-    """One robot cell in its own pybullet DIRECT client: the IRB-140, the F/T sensor, a task.
+    """
+    One robot cell in its own pybullet DIRECT client: the IRB-140, the F/T sensor, a task.
 
     ``options`` go to the task (see its class); ``settings`` is a :class:`CellSettings`.
     """
@@ -75,7 +76,8 @@ class Cell:
             self.client = None
 
     def reset(self, rng):
-        """Restore the initial scene and put the tool at this attempt's start pose.
+        """
+        Restore the initial scene and put the tool at this attempt's start pose.
 
         The start pose must be in free space, so that the first stage tares the sensor
         on the tool weight alone; a task that starts the part in contact is refused.
@@ -92,7 +94,8 @@ class Cell:
                                'start pose must be in free space to tare the F/T sensor')
 
     def run_attempt(self, genes, seed, on_tick=None):
-        """Run one attempt of ``genes`` from the start uncertainty of ``seed``.
+        """
+        Run one attempt of ``genes`` from the start uncertainty of ``seed``.
 
         Invalid genes give ``INVALID_PARAMETERS`` with the reason; the same seed and
         genes give the same result.

@@ -6,7 +6,8 @@ from scipy.spatial import ConvexHull
 
 
 def _square_hole_sector(hole_radius_m, cell_half_m, chamfer_m, height_m, angle_0, angle_1):
-    """Return the convex vertices of one sector of a square cell around a round hole.
+    """
+    Return the convex vertices of one sector of a square cell around a round hole.
 
     The sector is the cell square cut by the two rays at ``angle_0`` and ``angle_1``
     and by the chord of the hole polygon, whose flat face is at ``hole_radius_m``; the top
@@ -35,7 +36,8 @@ def _square_hole_sector(hole_radius_m, cell_half_m, chamfer_m, height_m, angle_0
 def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, height_m,
                 chamfer_m, margin_m, sectors=16, rgba=(0.55, 0.6, 0.65, 1.0),
                 floor_rgba=(0.12, 0.12, 0.14, 1.0)):
-    """Create a static plate: square cells of side ``2 cell_half_m``, one round hole each.
+    """
+    Create a static plate: square cells of side ``2 cell_half_m``, one round hole each.
 
     Holes are ``sectors``-gons whose flat faces lie at ``hole_radius_m`` (a cylinder of that
     radius just fits), bevelled by ``chamfer_m``; under the holes a floor slab stops the part.

@@ -7,7 +7,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class ForceControlSettings:
-    """Damping of the admittance, as the IRC5 states it (force per unit velocity).
+    """
+    Damping of the admittance, as the IRC5 states it (force per unit velocity).
 
     ``damping_axial_n_s_m`` sets both how fast a part approaches (velocity =
     commanded force / damping) and the force loop's time constant on a contact of
@@ -36,7 +37,8 @@ class Admittance:
         self.offset = np.zeros(4)
 
     def update(self, wrench_tool, force_ref_n, dt_s):
-        """Advance one control tick: velocity = (reference - measured) / damping, per axis.
+        """
+        Advance one control tick: velocity = (reference - measured) / damping, per axis.
 
         In the tool plane the reference includes the spring pull toward the pattern.
 

@@ -5,7 +5,8 @@ import pybullet
 
 
 class FtSensor:
-    """Wrist wrench in the tool frame, N and N·m, as the tool applies it to the world.
+    """
+    Wrist wrench in the tool frame, N and N·m, as the tool applies it to the world.
 
     The sensor joint's frame is aligned with the tool frame, so the joint reaction
     (pybullet reports the force the sensor exerts on the tool subtree) is already in

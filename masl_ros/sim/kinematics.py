@@ -110,7 +110,8 @@ class SerialChain:
         return _jacobian(*self.frames(q))
 
     def inverse(self, target, q_seed, iterations=1, damping=1e-6):
-        """Return joint positions near ``q_seed`` whose tip pose is ``target`` (4x4).
+        """
+        Return joint positions near ``q_seed`` whose tip pose is ``target`` (4x4).
 
         Damped least-squares Newton steps; from the previous tick's solution one step
         reaches micrometres, since the target moves little per tick.

@@ -1,4 +1,5 @@
-"""The three search primitives as reference patterns in the tool frame (FCRef* of the IRC5).
+"""
+The three search primitives as reference patterns in the tool frame (FCRef* of the IRC5).
 
 A pattern is advanced once per control tick and returns the reference offset from the
 primitive's start pose: (x, y, z) in m and rotation about the tool axis in rad. Whether

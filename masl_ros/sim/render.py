@@ -8,7 +8,8 @@ import pybullet
 
 def cell_image(cell, width=960, height=720, target=None, distance_m=1.0, yaw_deg=50.0,
                pitch_deg=-25.0, light_direction=(0.3, -1.0, 2.0)):
-    """Return an RGB uint8 image (height, width, 3) of the cell from an orbit camera.
+    """
+    Return an RGB uint8 image (height, width, 3) of the cell from an orbit camera.
 
     The default camera is aimed between the arm and the fixture, close enough for the
     part and the fixture to be seen next to the whole arm.

@@ -28,7 +28,8 @@ TOOL_ATTACH_LINK = 'tool_adapter'
 
 
 def merged_urdf(tool_file, substitutions):
-    """Return URDF text of the arm with the tool fragment hung on ``tool_adapter``.
+    """
+    Return URDF text of the arm with the tool fragment hung on ``tool_adapter``.
 
     ``substitutions`` maps placeholder names in the tool file to numbers (m).
     """

@@ -34,7 +34,8 @@ def tool_down_pose(position):
 
 
 class Task(abc.ABC):
-    """An assembly the cell can run: fixture, tool, start uncertainty and success judgement.
+    """
+    An assembly the cell can run: fixture, tool, start uncertainty and success judgement.
 
     A task owns everything part-specific; the cell (arm, sensor, force control,
     primitives) never changes for a new task. Subclasses set ``name`` and

@@ -9,7 +9,8 @@ from masl_ros.tasks.base import register_task, Task, tool_down_pose
 
 @register_task
 class ValveBody(Task):
-    """Three chamfered receptor holes in a row; the plug starts above one of them.
+    """
+    Three chamfered receptor holes in a row; the plug starts above one of them.
 
     Start uncertainty: a lateral offset uniform in [-offset_range_m, offset_range_m]
     on world x and y, added to ``nominal_offset_xy_m``. Assembled when the plug tip
