@@ -14,6 +14,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export ROS_DOMAIN_ID ?= 57
 export AMENT_PREFIX_PATH := $(VENV)
 export PYTHONDONTWRITEBYTECODE := 1
+export OMP_NUM_THREADS ?= 1
 
 .PHONY: venv install demo test bench clean
 

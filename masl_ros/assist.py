@@ -116,7 +116,9 @@ class ModelRanked(ChildStrategy):
         scores, why = _predict(self.predict_scores, candidates)
         if scores is None:
             return _random(parent, sigma, n_children, space, rng, why)
-        return ChildChoice(_top(candidates, scores, n_children), (MODEL,) * n_children)
+        return ChildChoice(_top(candidates, scores, n_children), (MODEL,) * n_children,
+                           f'top {n_children} of {self.candidate_pool} candidates ranked by '
+                           f'the model')
 
     def describe(self):
         return {'strategy': 'model_ranked', 'candidate_pool': self.candidate_pool,

@@ -51,7 +51,8 @@ def test_model_ranked_keeps_the_top_k_of_its_candidate_pool():
     pool = SPACE.mutate(PARENT, SIGMA, 50, np.random.default_rng(0))
     best = pool[np.argsort(-closeness(pool))[:10]]
     np.testing.assert_array_equal(choice.children, best)
-    assert choice.origins == ('model',) * 10 and choice.note == ''
+    assert choice.origins == ('model',) * 10
+    assert choice.note == 'top 10 of 50 candidates ranked by the model'
 
 
 def test_warmup_generations_are_unassisted_and_do_not_ask_the_model():

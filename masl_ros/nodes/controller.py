@@ -15,7 +15,7 @@ from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
 from masl_ros.nodes.convert import genes_of, request_problem, result_msg
 from masl_ros.nodes.entry import run
-from masl_ros.nodes.parameters import declare_parameters, ParamSpec
+from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
 from masl_ros.sim.cell import Cell
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
@@ -46,6 +46,13 @@ class Controller(Node):
         super().__init__('controller', **kwargs)
         self.config = declare_parameters(self, PARAMETERS)
         self.cell_id = self.config['cell_id'] or self.get_namespace().strip('/') or 'cell'
+        try:
+            self._cell = Cell(task=self.config['task'],
+                              offset_range_m=self.config['offset_range_m'],
+                              clearance_m=self.config['clearance_m'])
+        except ValueError as error:
+            raise ParameterError(f'cannot build the {self.config["task"]} cell: {error}') \
+                from error
         self._results = self.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
         self._wrench = self.create_publisher(WrenchStamped, 'wrench', qos_profile_sensor_data)
         self._joints = self.create_publisher(JointState, 'joint_states', qos_profile_sensor_data)
@@ -76,8 +83,6 @@ class Controller(Node):
         return response
 
     def _robot_loop(self) -> None:
-        cell = Cell(task=self.config['task'], offset_range_m=self.config['offset_range_m'],
-                    clearance_m=self.config['clearance_m'])
         try:
             while not self._stopping.is_set():
                 try:
@@ -85,21 +90,21 @@ class Controller(Node):
                 except queue.Empty:
                     continue
                 started = time.perf_counter()
-                result = self._attempt(cell, msg)
+                result = self._attempt(msg)
                 reply = self._publish(msg, result, time.perf_counter() - started)
                 if done is not None:
                     done.set_result(reply)
         finally:
-            cell.close()
+            self._cell.close()
 
-    def _attempt(self, cell: Cell, msg: GeneSequence) -> AttemptResult:
+    def _attempt(self, msg: GeneSequence) -> AttemptResult:
         problem = request_problem(msg, self.config['task'])
         if problem:
             return AttemptResult(Outcome.INVALID_PARAMETERS, detail=problem)
         self._last_stream_s = float('-inf')
         on_tick = self._stream if self.config['wrench_rate_hz'] > 0.0 else None
         try:
-            return cell.run_attempt(genes_of(msg), msg.seed, on_tick=on_tick)
+            return self._cell.run_attempt(genes_of(msg), msg.seed, on_tick=on_tick)
         except Exception as error:  # the cell must answer even when the simulation fails
             self.get_logger().error(f'attempt {msg.trial_id}/{msg.repeat_index} failed: {error}')
             return AttemptResult(Outcome.ERROR, detail=f'{type(error).__name__}: {error}')

@@ -20,8 +20,9 @@ def run(node_class, args=None) -> int:
     node = None
     try:
         node = node_class()
-        # Several threads: a service callback may wait on work done elsewhere.
-        executor = MultiThreadedExecutor(num_threads=4)
+        # Two threads: a service callback may wait on work done elsewhere. More threads
+        # made rclpy's topic latency tail worse here (benchmarks/README.md).
+        executor = MultiThreadedExecutor(num_threads=2)
         executor.add_node(node)
         executor.spin()
     except ParameterError as error:

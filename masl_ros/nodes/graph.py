@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from typing import Callable, Dict, List, Optional
@@ -14,6 +15,7 @@ import rclpy
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
+import yaml
 
 from masl_ros.nodes.parameters import as_parameters
 
@@ -24,6 +26,8 @@ def local_ros_environment(domain_id: int, base: Optional[dict] = None) -> Dict[s
     env['ROS_DOMAIN_ID'] = str(domain_id)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
+    # Several processes share few cores: one BLAS thread each fits faster (model node).
+    env.setdefault('OMP_NUM_THREADS', '1')
     return env
 
 
@@ -35,19 +39,27 @@ def reserved_domain():
         yield domain_id
 
 
+class GraphTimeout(RuntimeError):
+    """Something expected of the graph did not happen in time.
+
+    Not an OSError (unlike TimeoutError), which domain_coordinator's context manager
+    would swallow.
+    """
+
+
 def wait_until(condition: Callable[[], bool], timeout_s: float, what: str) -> None:
-    """Poll ``condition`` until it holds; raise TimeoutError naming ``what`` if it never does."""
+    """Poll ``condition`` until it holds; raise GraphTimeout naming ``what`` if it never does."""
     deadline = time.monotonic() + timeout_s
     while not condition():
         if time.monotonic() > deadline:
-            raise TimeoutError(f'timed out after {timeout_s:.0f} s waiting for {what}')
+            raise GraphTimeout(f'timed out after {timeout_s:.0f} s waiting for {what}')
         time.sleep(0.02)
 
 
 class InProcessGraph:
     """Nodes sharing one private rclpy context and one executor spinning in a thread."""
 
-    def __init__(self, domain_id: int, num_threads: int = 6, args: Optional[list] = None):
+    def __init__(self, domain_id: int, num_threads: int = 4, args: Optional[list] = None):
         os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
         self.context = Context()
         rclpy.init(args=args, context=self.context, domain_id=domain_id)
@@ -96,6 +108,7 @@ class ProcessGraph:
         self.log_dir = log_dir
         self.processes: Dict[str, subprocess.Popen] = {}
         self._logs = {}
+        self._scratch = tempfile.TemporaryDirectory(prefix='masl_graph_')
 
     @staticmethod
     def executable(name: str) -> str:
@@ -104,20 +117,32 @@ class ProcessGraph:
 
     def start(self, name: str, executable: str, namespace: str = '',
               params_file: Optional[str] = None, parameters: Optional[dict] = None):
-        """Start ``executable`` as process ``name``; ``parameters`` are ``-p`` overrides."""
+        """
+        Start ``executable`` as process ``name``; ``parameters`` override ``params_file``.
+
+        The overrides go in a parameter file of their own, after ``params_file`` and keyed
+        by the node's name: rcl lets a node-specific section of a file beat a later ``-p``.
+        """
         command = [self.executable(executable), '--ros-args']
         if namespace:
-            command += ['-r', f'__ns:={namespace}']
+            command += ['-r', '__ns:=/' + namespace.lstrip('/')]
         if params_file:
             command += ['--params-file', params_file]
-        for key, value in (parameters or {}).items():
-            command += ['-p', f'{key}:={_ros_arg(value)}']
+        if parameters:
+            command += ['--params-file', self._overrides_file(name, executable, parameters)]
         output = subprocess.DEVNULL
         if self.log_dir:
             output = self._logs[name] = open(self.log_path(name), 'wb')
         self.processes[name] = subprocess.Popen(
             command, env=self.env, stdout=output, stderr=subprocess.STDOUT)
         return self.processes[name]
+
+    def _overrides_file(self, name: str, node_name: str, parameters: dict) -> str:
+        folder = self.log_dir or self._scratch.name
+        path = os.path.join(folder, f'{name}.overrides.yaml')
+        with open(path, 'w') as stream:
+            yaml.safe_dump({f'/**/{node_name}': {'ros__parameters': dict(parameters)}}, stream)
+        return path
 
     def log_path(self, name: str) -> str:
         """Return the file that process ``name`` writes its output to."""
@@ -141,19 +166,10 @@ class ProcessGraph:
         """Stop every process still running."""
         for name in list(self.processes):
             self.stop(name)
+        self._scratch.cleanup()
 
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
         self.close()
-
-
-def _ros_arg(value) -> str:
-    if isinstance(value, bool):
-        return 'true' if value else 'false'
-    if isinstance(value, (list, tuple)):
-        return '[' + ','.join(_ros_arg(v) for v in value) + ']'
-    if isinstance(value, str):
-        return f"'{value}'" if value == '' else value
-    return repr(value)
