@@ -129,7 +129,7 @@ def _parse_stage(number, values):
         value = float(values[index])
         if not lo[index] <= value <= hi[index]:
             name = names.get(index, 'reserved' if index >= USED_LENGTH else 'unused')
-            problem = 'is not finite' if not math.isfinite(value) else 'is out of range'
+            problem = 'is not finite' if not math.isfinite(value) else 'is outside the range'
             raise GeneError(f'{where} element {index} ({name}) = {value!r} {problem}; '
                             f'allowed [{lo[index]:g}, {hi[index]:g}] for '
                             f'{primitive.name.lower()}')

@@ -70,11 +70,11 @@ def _reference_with(index, value):
      'spiral_search'),
     (_reference_with(2, math.inf), 'element 2 (timeout_s) = inf is not finite; allowed [0.1, 30]'),
     (_reference_with(6, 0.5),
-     'stage 0 element 6 (radius_m) = 0.5 is out of range; allowed [0.0005, 0.02] for '
+     'stage 0 element 6 (radius_m) = 0.5 is outside the range; allowed [0.0005, 0.02] for '
      'spiral_search'),
-    (_reference_with(1, -1.0), 'element 1 (force_n) = -1.0 is out of range; allowed [1, 40]'),
-    (_reference_with(17, 1.0), 'element 17 (reserved) = 1.0 is out of range; allowed [0, 0]'),
-    (_reference_with(12, 1.0), 'element 12 (unused) = 1.0 is out of range; allowed [0, 0]'),
+    (_reference_with(1, -1.0), 'element 1 (force_n) = -1.0 is outside the range; allowed [1, 40]'),
+    (_reference_with(17, 1.0), 'element 17 (reserved) = 1.0 is outside the range; allowed [0, 0]'),
+    (_reference_with(12, 1.0), 'element 12 (unused) = 1.0 is outside the range; allowed [0, 0]'),
     (_reference_with(3, 5.0),
      'stage 0 element 3 (force_limit_n) = 5.0 must exceed element 1 (force_n) = 5.0; '
      'allowed (5, 150] for spiral_search'),
