@@ -36,7 +36,7 @@ test: install
 	$(PY) -m pytest test
 
 bench: install
-	$(PY) benchmarks/bench_ros_latency.py
+	for bench in benchmarks/bench_*.py; do $(PY) $$bench || exit 1; done
 
 clean:
 	rm -rf build $(VENV)

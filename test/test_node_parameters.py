@@ -1,0 +1,98 @@
+"""Parameter files: every shipped file loads; a broken one stops the node naming what is wrong."""
+
+import glob
+import os
+
+import pytest
+
+from masl_ros.nodes.controller import Controller
+from masl_ros.nodes.ga_driver import GaDriver
+from masl_ros.nodes.graph import InProcessGraph, local_ros_environment, ProcessGraph
+from masl_ros.nodes.model import Model
+from masl_ros.nodes.parameters import ParameterError
+from masl_ros.studies import valve_body_ga_parameters
+
+pytestmark = pytest.mark.graph
+PARAMS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'params')
+STUDIES = sorted(p for p in glob.glob(os.path.join(PARAMS, '*.yaml'))
+                 if not p.endswith('controller.yaml'))
+
+
+def build(node_class, ros_domain, tmp_path, params_file=None, **overrides):
+    """Build one node in a private context from a parameter file and overrides."""
+    args = ['--ros-args', '--params-file', params_file] if params_file else None
+    graph = InProcessGraph(ros_domain, args=args)
+    try:
+        if node_class is not Controller:
+            overrides.setdefault('store_path', str(tmp_path / 'trials.db'))
+        return graph.add(node_class, parameters=overrides)
+    finally:
+        graph.close()
+
+
+@pytest.mark.parametrize('study', STUDIES, ids=os.path.basename)
+@pytest.mark.parametrize('node_class', [GaDriver, Model])
+def test_every_study_file_is_accepted_by_the_driver_and_the_model(
+        node_class, study, ros_domain, tmp_path):
+    node = build(node_class, ros_domain, tmp_path, study)
+    assert node.config['task'] == 'valve_body'
+
+
+def test_the_controller_file_is_accepted(ros_domain, tmp_path):
+    node = build(Controller, ros_domain, tmp_path, os.path.join(PARAMS, 'controller.yaml'))
+    assert node.config['offset_range_m'] == 0.003
+
+
+def broken_file(tmp_path, node_name, text):
+    path = tmp_path / 'broken.yaml'
+    path.write_text(f'{node_name}:\n  ros__parameters:\n' + ''.join(
+        f'    {line}\n' for line in text.splitlines()))
+    return str(path)
+
+
+@pytest.mark.parametrize('node_class, node_name, text, named', [
+    (Controller, 'controller', 'offset_rang_m: 0.002', 'offset_rang_m: unknown parameter'),
+    (Controller, 'controller', 'offset_range_m: 0.5', 'offset_range_m'),
+    (Controller, 'controller', 'wrench_rate_hz: fast', 'wrench_rate_hz: wrong type'),
+    (Controller, 'controller', 'task: sun_gear', "'sun_gear' is not one of valve_body"),
+    (Model, 'model', 'solver: newton', "'newton' is not one of lbfgs"),
+    (Model, 'model', 'beta: 1.5', 'beta'),
+    (GaDriver, 'ga_driver', 'n_clans: 0', 'n_clans'),
+    (GaDriver, 'ga_driver', 'assist: always', "'always' is not one of none"),
+])
+def test_a_broken_parameter_file_names_the_parameter_and_what_is_allowed(
+        node_class, node_name, text, named, ros_domain, tmp_path):
+    with pytest.raises(ParameterError) as error:
+        build(node_class, ros_domain, tmp_path, broken_file(tmp_path, node_name, text))
+    assert named in str(error.value)
+
+
+def test_inconsistent_ga_vectors_are_all_named_at_once(ros_domain, tmp_path):
+    study = valve_body_ga_parameters()
+    hi = study['hi'].copy()
+    hi[9] = -1.0                                   # lo > hi on an unused element
+    sigma0 = study['sigma0'].copy()
+    sigma0[1] = 100.0                              # force sigma wider than its range
+    grandparent = study['grandparent'].copy()
+    grandparent[6] = 0.5                           # radius far outside its bounds
+    with pytest.raises(ParameterError) as error:
+        build(GaDriver, ros_domain, tmp_path, gene_hi=hi.tolist(), sigma0=sigma0.tolist(),
+              grandparent=grandparent.tolist())
+    message = str(error.value)
+    assert '3 problem(s)' in message, message
+
+
+def test_a_mutable_mask_of_the_wrong_length_is_named(ros_domain, tmp_path):
+    with pytest.raises(ParameterError) as error:
+        build(GaDriver, ros_domain, tmp_path, mutable=[True] * 3)
+    assert 'mutable has 3 elements, expected 20' in str(error.value)
+
+
+def test_the_installed_executable_exits_2_and_says_why(ros_domain, tmp_path):
+    path = broken_file(tmp_path, 'controller', 'clearance_m: -1.0')
+    graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
+    process = graph.start('bad_cell', 'controller', params_file=path)
+    assert process.wait(timeout=60) == 2
+    graph.close()
+    assert 'clearance_m' in open(graph.log_path('bad_cell')).read()
+    assert local_ros_environment(ros_domain)['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
