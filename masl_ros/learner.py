@@ -30,7 +30,8 @@ class Fit(NamedTuple):
 
 
 class Learner:
-    """Log attempts (scored by Eq. 3), refit a PerformanceModel on a policy, answer for it.
+    """
+    Log attempts (scored by Eq. 3), refit a PerformanceModel on a policy, answer for it.
 
     Attempts are keyed by ``(run_id, trial_id, repeat)``: the same attempt from
     the trial store and from the result topic is kept once. Thread-safe:
@@ -44,6 +45,9 @@ class Learner:
                  min_sequences: int = 5):
         if refit_policy not in REFIT_POLICIES:
             raise ValueError(f'refit_policy {refit_policy!r} is not one of {REFIT_POLICIES}')
+        for name, value in (('refit_every', refit_every), ('min_sequences', min_sequences)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise ValueError(f'{name} must be an integer >= 1, got {value!r}')
         self.lo = np.asarray(lo, dtype=float)
         self.hi = np.asarray(hi, dtype=float)
         self.mutable = np.asarray(mutable, dtype=bool)
@@ -64,16 +68,18 @@ class Learner:
 
     @property
     def n_attempts(self) -> int:
-        """Attempts logged so far."""
+        """Count the attempts logged so far."""
         return len(self._scores)
 
     @property
     def n_sequences(self) -> int:
-        """Distinct gene sequences logged so far."""
+        """Count the distinct gene sequences logged so far."""
         return len(self._sequences)
 
     def add(self, key, genes, result: AttemptResult, generation: int = -1) -> bool:
         """Log one attempt; False for one already logged; ValueError for unusable genes."""
+        if np.ndim(genes) != 1:
+            raise ValueError(f'genes must be one gene sequence (1-D), got shape {np.shape(genes)}')
         row = check_genes(genes, self.lo, self.hi)[0]
         score = self.scoring.score(result)
         with self._lock:
@@ -98,16 +104,20 @@ class Learner:
 
     def training_set(self) -> TrainingSet:
         """Per-sequence mean score and spread of every attempt logged so far."""
+        return self._snapshot()[0]
+
+    def _snapshot(self) -> tuple:
+        """Return the training set with the sequence count and generation it holds."""
         with self._lock:
-            genes = np.array(self._genes)
-            scores = np.array(self._scores)
-        return group_repeats(genes, scores)
+            genes, scores = np.array(self._genes), np.array(self._scores)
+            sequences, generation = self.n_sequences, self._generation
+        if len(scores) == 0:
+            raise NotTrained('nothing to fit: no attempts logged')
+        return group_repeats(genes, scores), sequences, generation
 
     def refit(self) -> Fit:
         """Fit a new model on everything logged so far and make it the one that answers."""
-        with self._lock:
-            sequences, generation = self.n_sequences, self._generation
-        data = self.training_set()
+        data, sequences, generation = self._snapshot()
         started = time.perf_counter()
         model = self.make_model(self.lo, self.hi).fit(data.genes, data.mean)
         self.fit = Fit(model, data, time.perf_counter() - started)
@@ -127,7 +137,8 @@ class Learner:
 
     def quality(self, reference=None, grid_step: float = 0.1,
                 half_width: int = 1) -> ModelQuality:
-        """Eqs. (4)-(11) of the last fit, on a surface through ``reference``.
+        """
+        Compute Eqs. (4)-(11) for the last fit, on a surface through ``reference``.
 
         The default reference is the logged sequence with the best mean score.
         """
