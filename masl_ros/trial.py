@@ -17,7 +17,8 @@ class Outcome(enum.IntEnum):
 
 @dataclass(frozen=True)
 class AttemptResult:
-    """What a cell reports back for one attempt (one gene sequence, one repeat).
+    """
+    What a cell reports back for one attempt (one gene sequence, one repeat).
 
     ``time_s`` is simulated seconds from the start of the first stage to the
     end of the attempt; forces are contact forces along the tool axis in N.

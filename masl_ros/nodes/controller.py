@@ -24,7 +24,8 @@ RESULTS_TOPIC = '/trial_results'
 TRIAL_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 
 PARAMETERS = (
-    ParamSpec('cell_id', '', 'Name reported with every result; empty: the node namespace.'),
+    ParamSpec('cell_id', '', 'Name reported with results of requests that name no cell; '
+              'empty: the node namespace.'),
     ParamSpec('task', 'valve_body', 'The task this cell is set up for.', choices=task_names()),
     ParamSpec('offset_range_m', 0.003,
               'Start uncertainty: lateral x and y offsets drawn uniformly in +-this, m.',
@@ -110,7 +111,9 @@ class Controller(Node):
             return AttemptResult(Outcome.ERROR, detail=f'{type(error).__name__}: {error}')
 
     def _publish(self, msg, result: AttemptResult, wall_time_s: float) -> TrialResult:
-        reply = result_msg(msg, result, self.cell_id, self.config['task'], wall_time_s,
+        # Answer under the name the sender addressed this cell by, so it can match the reply.
+        reply = result_msg(msg, result, msg.cell_id or self.cell_id, self.config['task'],
+                           wall_time_s,
                            self.get_clock().now().to_msg())
         self._results.publish(reply)
         return reply

@@ -10,7 +10,8 @@ from masl_ros.nodes.parameters import ParameterError
 
 
 def run(node_class, args=None) -> int:
-    """Build ``node_class`` and spin it until Ctrl-C or an external shutdown.
+    """
+    Build ``node_class`` and spin it until Ctrl-C or an external shutdown.
 
     Discovery defaults to this machine only: a user who wants a graph across
     hosts sets ROS_AUTOMATIC_DISCOVERY_RANGE explicitly.

@@ -195,6 +195,7 @@ class GaDriver(Node):
                                    f'from {msg.cell_id!r}')
         elif handled.summary is not None:
             self._on_generation(handled.summary)
+        self._dispatch()  # the cell that answered is free now
 
     def _on_generation(self, summary) -> None:
         best = summary.best_clan

@@ -40,7 +40,8 @@ def reserved_domain():
 
 
 class GraphTimeout(RuntimeError):
-    """Something expected of the graph did not happen in time.
+    """
+    Something expected of the graph did not happen in time.
 
     Not an OSError (unlike TimeoutError), which domain_coordinator's context manager
     would swallow.

@@ -65,7 +65,8 @@ class ParamSpec:
 
 
 def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> MappingProxyType:
-    """Declare every spec on ``node`` and return the values read, frozen.
+    """
+    Declare every spec on ``node`` and return the values read, frozen.
 
     Raises ParameterError naming every unknown key, wrong type and out-of-range
     value found in the node's overrides (parameter files and command line).
