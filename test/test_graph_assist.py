@@ -1,0 +1,48 @@
+"""Model assistance over ROS: the driver ranks children through the model, or says why not."""
+
+import pytest
+
+from graph_helpers import Inbox
+from masl_interfaces.msg import GenerationSummary
+from masl_ros.nodes.controller import Controller
+from masl_ros.nodes.ga_driver import GaDriver, LATCHED
+from masl_ros.nodes.graph import wait_until
+from masl_ros.nodes.model import Model
+
+pytestmark = [pytest.mark.graph, pytest.mark.physics]
+
+SMALL_RUN = {'n_clans': 1, 'n_children': 3, 'n_repeats': 2, 'n_generations': 3,
+             'warmup_generations': 1, 'candidate_pool': 50, 'model_timeout_s': 5.0}
+
+
+def run_assisted(in_process, tmp_path, assist, with_model):
+    store = str(tmp_path / 'trials.db')
+    in_process.add(Controller, namespace='cell_1')
+    if with_model:
+        in_process.add(Model, parameters={'store_path': store, 'min_sequences': 3})
+    probe = in_process.plain_node('probe')
+    summaries = Inbox(probe, GenerationSummary, '/generation_summary', LATCHED)
+    driver = in_process.add(GaDriver, parameters={
+        **SMALL_RUN, 'store_path': store, 'run_id': assist, 'assist': assist})
+    wait_until(lambda: driver.ga.done, 240.0, 'the run to finish')
+    return [m.clans[0].selection for m in summaries.wait_for(3)], driver
+
+
+def test_after_warm_up_the_children_are_the_models_top_ranked(in_process, tmp_path):
+    selections, driver = run_assisted(in_process, tmp_path, 'model_ranked', with_model=True)
+    assert selections[0] == ''  # warm-up: unassisted
+    assert selections[1:] == ['top 3 of 50 candidates ranked by the model'] * 2
+    plan = driver.store.load_plan('model_ranked')
+    origins = {t.origin for t in plan.values() if t.generation >= 1 and t.member > 0}
+    assert origins == {'model'}
+
+
+def test_without_a_model_node_the_driver_falls_back_and_says_so(in_process, tmp_path):
+    selections, driver = run_assisted(in_process, tmp_path, 'model_ranked', with_model=False)
+    assert all('model unavailable' in s and 'unassisted' in s for s in selections[1:])
+    assert driver.store.count('model_ranked') == 1 * 4 * 2 * 3  # the run still completed
+
+
+def test_quality_gated_gives_the_model_a_share_that_follows_its_quality(in_process, tmp_path):
+    selections, _ = run_assisted(in_process, tmp_path, 'quality_gated', with_model=True)
+    assert all(s.startswith('Q=') and 'ranked by the model' in s for s in selections[1:])
