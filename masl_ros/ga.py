@@ -41,7 +41,11 @@ def parse_trial_id(trial_id: str) -> tuple:
 
 
 def attempt_seed(run_seed: int, generation: int, clan: int, member: int, repeat: int) -> int:
-    """Return the start-uncertainty seed (uint32) of one attempt, fixed by its identity."""
+    """
+    Return the start-uncertainty seed (uint32) of one attempt, fixed by its identity.
+
+    With common start offsets the GA passes member 0 for every member of the clan.
+    """
     sequence = np.random.SeedSequence(run_seed, spawn_key=(1, generation, clan, member, repeat))
     return int(sequence.generate_state(1)[0])
 
@@ -193,8 +197,10 @@ class ClanGA:
 
     def attempts(self) -> list:
         """Return all attempts of the current generation, ordered by clan, member, repeat."""
+        common = self.config.common_offsets  # common random numbers: the parent's offsets
         return [Attempt(self.run_id, trial, r, attempt_seed(
-                    self.config.seed, trial.generation, trial.clan, trial.member, r))
+                    self.config.seed, trial.generation, trial.clan,
+                    0 if common else trial.member, r))
                 for trial in self._plan for r in range(self.config.n_repeats)]
 
     def pending_attempts(self) -> list:

@@ -100,6 +100,10 @@ class GAConfig:
     Construction raises one ``ConfigError`` naming every problem (bounds with lo > hi,
     sigma larger than its range, grandparent outside its bounds, zero clans, vectors of
     the wrong length, non-finite values, ...). Defaults are the paper's valve-body run.
+
+    ``common_offsets`` False is the paper's protocol (each member of a clan draws its own
+    start offsets); True gives every member of a clan in a generation the same R offsets
+    (common random numbers), so members are compared on equal draws.
     """
 
     lo: np.ndarray
@@ -117,6 +121,7 @@ class GAConfig:
     t_max_s: float = 10.0
     f_max_n: float = 50.0
     seed: int = 0
+    common_offsets: bool = False
 
     def __post_init__(self):
         problems = []
@@ -132,6 +137,8 @@ class GAConfig:
             if all(v is not None and len(v) == len(lo) for _, v in vectors):
                 problems += _element_problems(lo, hi, mutable, sigma0, grandparent)
         problems += _count_problems(self)
+        if not isinstance(self.common_offsets, bool):
+            problems.append(f'common_offsets must be true or false, got {self.common_offsets!r}')
         problems += _rate_problems(self.lambda_s, self.lambda_f)
         problems += score_problems(self.beta, self.t_max_s, self.f_max_n)
         if problems:
@@ -156,11 +163,18 @@ class GAConfig:
         return self.n_clans * (self.n_children + 1) * self.n_repeats * self.n_generations
 
     def to_dict(self) -> dict:
-        """Return plain JSON-able values (lists for vectors), e.g. for the trial store."""
+        """
+        Return plain JSON-able values (lists for vectors), e.g. for the trial store.
+
+        ``common_offsets`` appears only when True: a paper-protocol run draws exactly what
+        it drew before the option existed, so its stored config (and resume) is unchanged.
+        """
         out = {}
         for f in fields(self):
             value = getattr(self, f.name)
             out[f.name] = value.tolist() if isinstance(value, np.ndarray) else value
+        if not self.common_offsets:
+            del out['common_offsets']
         return out
 
     @classmethod

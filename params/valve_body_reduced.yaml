@@ -27,6 +27,7 @@ ga_driver:
     lambda_s: 1.0
     lambda_f: 0.85
     seed: 1
+    common_offsets: false
     attempt_timeout_s: 60.0
     assist: none
     warmup_generations: 3

@@ -209,3 +209,48 @@ def test_a_stored_plan_from_another_config_is_refused():
     planned = {t.trial_id: t for t in ClanGA(config(grandparent=[0.1, 0.1, 0.0]), 'run').plan}
     with pytest.raises(ValueError, match='does not belong to this config'):
         ClanGA(config(), 'run', planned=planned)
+
+
+def seeds_by_member(ga):
+    """Return ``{(clan, member): [seed of repeat 0, 1, ...]}`` of the open generation."""
+    seeds = {}
+    for attempt in ga.attempts():
+        seeds.setdefault((attempt.trial.clan, attempt.trial.member), []).append(attempt.seed)
+    return seeds
+
+
+def test_with_common_offsets_every_member_of_a_clan_generation_sees_the_same_seeds():
+    ga = ClanGA(config(common_offsets=True), 'run')
+    first = seeds_by_member(ga)
+    for clan in range(3):
+        assert all(first[clan, m] == first[clan, 0] for m in range(5))
+    assert first[0, 0] != first[1, 0] != first[2, 0]
+    assert len(set(first[0, 0])) == 2  # the R repeats still differ from each other
+    for attempt in ga.pending_attempts():
+        ga.tell(attempt.key, bowl(attempt))
+    second = seeds_by_member(ga)
+    assert all(set(second[c, 0]).isdisjoint(first[c, 0]) for c in range(3))
+
+
+def test_without_common_offsets_every_member_draws_its_own_seeds():
+    seeds = seeds_by_member(ClanGA(config(), 'run'))
+    for clan in range(3):
+        assert len({s for m in range(5) for s in seeds[clan, m]}) == 5 * 2
+
+
+def test_common_offsets_do_not_change_the_attempt_count():
+    ga = ClanGA(config(common_offsets=True), 'run')
+    told = 0
+    while not ga.done:
+        for attempt in ga.pending_attempts():
+            ga.tell(attempt.key, bowl(attempt))
+            told += 1
+    assert told == 3 * (4 + 1) * 2 * 5 == config().n_attempts
+
+
+def test_common_offsets_are_stored_when_on_and_the_paper_protocol_is_stored_as_before():
+    assert 'common_offsets' not in config().to_dict()  # runs stored before the option resume
+    assert config(common_offsets=True).to_dict()['common_offsets'] is True
+    assert GAConfig.from_dict(config(common_offsets=True).to_dict()).common_offsets is True
+    with pytest.raises(ValueError, match='common_offsets must be true or false'):
+        config(common_offsets=1)

@@ -1,5 +1,7 @@
 """The synchronous run loop and its resume semantics after a crash at any point."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -196,3 +198,17 @@ def test_an_unknown_result_is_neither_stored_nor_told(store):
     driver = Driver(store, 'run', CONFIG, cell_ids=['a'])
     handled = driver.on_result(('run', 'g3-c0-m0', 0), 'a', AttemptResult(Outcome.SUCCESS, 1.0))
     assert handled.status is ResultStatus.UNKNOWN and store.count('run') == 0
+
+
+def test_a_common_offsets_run_resumes_like_an_uninterrupted_one_but_not_as_the_paper_protocol(
+        tmp_path, store):
+    common = dataclasses.replace(CONFIG, common_offsets=True)
+    with TrialStore(tmp_path / 'reference.db', synchronous='NORMAL') as reference_store:
+        reference = run(reference_store, 'run', common, Bowl()).ga
+    with pytest.raises(Crash):
+        run(store, 'run', common, Bowl(crash_after=23))
+    with pytest.raises(RunConfigMismatch, match='common_offsets'):
+        run(store, 'run', CONFIG, Bowl())
+    resumed = run(store, 'run', common, Bowl())
+    assert resumed.replayed == 23
+    np.testing.assert_array_equal(resumed.ga.parents, reference.parents)

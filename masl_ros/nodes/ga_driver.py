@@ -47,6 +47,7 @@ PARAMETERS = (
     ParamSpec('t_max_s', 10.0, 'Time that scores 0, Eq. (3), s.', 1e-3, 1e4),
     ParamSpec('f_max_n', 50.0, 'Mean force that scores 0, Eq. (3), N.', 1e-3, 1e4),
     ParamSpec('seed', 0, 'Seed of every random draw of the run.', minimum=0, maximum=2**31 - 1),
+    ParamSpec('common_offsets', False, 'All members of a clan-generation get the same offsets.'),
     ParamSpec('attempt_timeout_s', 60.0, 'Send an attempt again after this long without '
               'a result, wall s.', 0.1, 86400.0),
     ParamSpec('dispatch_period_s', 0.02, 'How often free cells are given work, s.', 0.001, 10.0),
@@ -78,7 +79,7 @@ class GaDriver(Node):
                 n_children=p['n_children'], n_repeats=p['n_repeats'],
                 n_generations=p['n_generations'], lambda_s=p['lambda_s'],
                 lambda_f=p['lambda_f'], beta=p['beta'], t_max_s=p['t_max_s'],
-                f_max_n=p['f_max_n'], seed=p['seed'])
+                f_max_n=p['f_max_n'], seed=p['seed'], common_offsets=p['common_offsets'])
         except ConfigError as error:
             raise ParameterError(f'inconsistent GA parameters for {self.get_name()}:\n'
                                  f'  {error}') from error
