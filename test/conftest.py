@@ -31,3 +31,12 @@ def processes(ros_domain, tmp_path):
     graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
     yield graph
     graph.close()
+
+
+@pytest.fixture(scope='module')
+def cell():
+    """One valve-body cell with default options, shared by a module's physics tests."""
+    from masl_ros.sim.cell import Cell
+    cell = Cell(task='valve_body')
+    yield cell
+    cell.close()

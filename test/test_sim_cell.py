@@ -8,13 +8,6 @@ from masl_ros.sim.cell import Cell, CellState
 from masl_ros.trial import Outcome
 
 
-@pytest.fixture(scope='module')
-def cell():
-    cell = Cell(task='valve_body')
-    yield cell
-    cell.close()
-
-
 def test_same_seed_and_genes_give_the_same_result(cell):
     genes = valve_body_reference_genes()
     first = cell.run_attempt(genes, 7)

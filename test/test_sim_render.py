@@ -2,17 +2,8 @@
 
 import numpy as np
 import pybullet
-import pytest
 
-from masl_ros.sim.cell import Cell
 from masl_ros.sim.render import arm_hidden, fixture_image, save_cell_picture
-
-
-@pytest.fixture(scope='module')
-def cell():
-    cell = Cell(task='valve_body')
-    yield cell
-    cell.close()
 
 
 def _colours(cell):
