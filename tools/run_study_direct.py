@@ -1,0 +1,80 @@
+"""
+Run an unassisted study parameter file directly on the core: one in-process ``Cell``, no ROS.
+
+The GA numbers come from the file's ``/**`` and ``ga_driver:`` sections (as the
+``ga_driver`` node reads them); ``--seed`` replaces the file's seed and the run is stored
+as ``<run_id>_s<seed>`` in ``--store``. An interrupted run resumes from the store.
+
+    .venv/bin/python tools/run_study_direct.py params/valve_body_reduced.yaml --seed 1 --store s.db
+"""
+
+import argparse
+import sys
+import time
+
+import yaml
+
+from masl_ros.gene_space import GAConfig
+from masl_ros.runner import run
+from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
+
+# ga_driver parameter -> GAConfig field, for the names that differ
+RENAMED = {'gene_lo': 'lo', 'gene_hi': 'hi'}
+GA_FIELDS = ('lo', 'hi', 'mutable', 'sigma0', 'grandparent', 'n_clans', 'n_children',
+             'n_repeats', 'n_generations', 'lambda_s', 'lambda_f', 'beta', 't_max_s',
+             'f_max_n', 'seed', 'common_offsets')
+
+
+def study_parameters(path: str) -> dict:
+    """Return the ga_driver's parameters of a study file (shared ``/**`` keys first)."""
+    with open(path) as f:
+        sections = yaml.safe_load(f)
+    params = dict(sections.get('/**', {}).get('ros__parameters', {}))
+    params.update(sections.get('ga_driver', {}).get('ros__parameters', {}))
+    return params
+
+
+def ga_config(params: dict, seed: int) -> GAConfig:
+    """Build the GAConfig of a study's parameters with ``seed``; refuse an assisted study."""
+    if params.get('assist', 'none') != 'none':
+        raise ValueError(f'assist is {params["assist"]!r}; this tool runs unassisted '
+                         f'studies only (assist: none)')
+    values = {RENAMED.get(k, k): v for k, v in params.items() if RENAMED.get(k, k) in GA_FIELDS}
+    values['seed'] = seed
+    return GAConfig(**values)
+
+
+def main(argv=None) -> int:
+    """Run one study seed to the end and print one line per generation."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('params', help='study parameter file (params/*.yaml)')
+    parser.add_argument('--seed', type=int, required=True, help='run seed')
+    parser.add_argument('--store', required=True, help='SQLite trial store')
+    args = parser.parse_args(argv)
+    params = study_parameters(args.params)
+    config = ga_config(params, args.seed)
+    run_id = '{}_s{}'.format(params['run_id'], args.seed)
+    cell = Cell(params.get('task', 'valve_body'))
+    started = time.monotonic()
+
+    def report(summary):
+        best = summary.best_clan
+        print(f'{run_id} generation {summary.generation}: best clan {best.clan} '
+              f'{best.best_mean_time_s:.3f} s, {time.monotonic() - started:.0f} s wall',
+              flush=True)
+
+    try:
+        with TrialStore(args.store, synchronous='NORMAL') as store:
+            outcome = run(store, run_id, config,
+                          lambda attempt: cell.run_attempt(attempt.genes, attempt.seed),
+                          task=params.get('task', 'valve_body'), on_generation=report)
+    finally:
+        cell.close()
+    print(f'{run_id}: {outcome.evaluated} attempts evaluated, {outcome.replayed} replayed, '
+          f'{time.monotonic() - started:.0f} s wall')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
