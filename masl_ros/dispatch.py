@@ -48,7 +48,9 @@ class Dispatcher:
 
     An attempt with no result ``timeout_s`` after it was sent is sent again, to another
     free cell if there is one, else to the same. The first result of an attempt counts,
-    whichever send it answers; every later one is a duplicate.
+    whichever send it answers; every later one is a duplicate. A cell whose send timed
+    out is *silent* (dead, or stuck) and gets no new attempt while another cell still
+    answers; any result from it makes it a normal cell again.
     """
 
     def __init__(self, cell_ids=(), timeout_s: float = 60.0):
@@ -62,6 +64,7 @@ class Dispatcher:
         self._n_sends = {}        # key -> sends so far
         self._current = {}        # key -> cell id of its latest send
         self._done = set()
+        self._silent = set()      # cells whose last send timed out and that have not answered
         self.counts = dict.fromkeys(ResultStatus, 0)
         for cell_id in cell_ids:
             self.add_cell(cell_id)
@@ -72,6 +75,7 @@ class Dispatcher:
 
     def remove_cell(self, cell_id: str) -> None:
         """Forget a cell; its attempt in flight, if any, is queued to be sent again."""
+        self._silent.discard(cell_id)
         send = self._cells.pop(cell_id, None)
         if send is not None and self._current.get(send[0]) == cell_id:
             del self._current[send[0]]
@@ -105,7 +109,7 @@ class Dispatcher:
         self._expire(now_s)
         sends = []
         while self._queue:
-            free = [c for c, send in self._cells.items() if send is None]
+            free = self._free_cells()
             if not free:
                 break
             key = self._queue.popleft()
@@ -117,6 +121,14 @@ class Dispatcher:
             sends.append(Send(cell_id, self._open[key], now_s, self._n_sends[key]))
         return sends
 
+    def _free_cells(self) -> list:
+        """Free cells to send to: silent ones (last send timed out) only if all are silent."""
+        free = [c for c, send in self._cells.items() if send is None]
+        answering = [c for c in free if c not in self._silent]
+        if answering or len(self._silent & self._cells.keys()) < len(self._cells):
+            return answering
+        return free
+
     def receive(self, key, cell_id: str) -> Receipt:
         """
         Match a result by ``(run_id, trial_id, repeat)``.
@@ -124,6 +136,7 @@ class Dispatcher:
         A cell that reports the attempt it was sent becomes free.
         """
         key = tuple(key)
+        self._silent.discard(cell_id)
         send = self._cells.get(cell_id)
         if send is not None and send[0] == key:
             self._cells[cell_id] = None
@@ -150,6 +163,7 @@ class Dispatcher:
                 continue
             key = send[0]
             self._cells[cell_id] = None
+            self._silent.add(cell_id)
             if key in self._open and self._current.get(key) == cell_id:
                 self._avoid.setdefault(key, set()).add(cell_id)
                 del self._current[key]

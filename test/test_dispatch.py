@@ -140,6 +140,39 @@ def test_every_attempt_gets_exactly_one_counted_result_despite_timeouts():
     assert sorted(counted) == sorted(j.trial_id for j in jobs(20))
 
 
+def test_a_silent_cell_gets_no_new_attempt_while_another_answers():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=5.0)
+    dispatcher.submit(jobs(4))
+    dispatcher.assign(0.0)                       # m0 -> a, m1 -> b
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    dispatcher.assign(1.0)                       # m2 -> b
+    dispatcher.receive(('run', 'g0-c0-m2', 0), 'b')
+    sends = dispatcher.assign(6.0)               # a timed out on m0: m0 again, to b
+    assert [(s.cell_id, s.attempt.trial_id) for s in sends] == [('b', 'g0-c0-m0')]
+    assert dispatcher.cells == {'a': False, 'b': True}  # a is free but silent: m3 waits
+    dispatcher.receive(('run', 'g0-c0-m0', 0), 'b')
+    assert [s.cell_id for s in dispatcher.assign(7.0)] == ['b']
+
+
+def test_when_every_cell_is_silent_they_still_get_attempts():
+    dispatcher = Dispatcher(['a'], timeout_s=5.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    assert [s.cell_id for s in dispatcher.assign(6.0)] == ['a']
+
+
+def test_a_late_result_makes_a_silent_cell_eligible_again():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=5.0)
+    dispatcher.submit(jobs(4))
+    dispatcher.assign(0.0)                       # m0 -> a, m1 -> b
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    dispatcher.assign(1.0)                       # m2 -> b
+    assert dispatcher.assign(5.5) == []          # a timed out: silent; b busy: m0 waits
+    assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'a').status is ResultStatus.LATE
+    assert [(s.cell_id, s.attempt.trial_id) for s in dispatcher.assign(5.6)] == [
+        ('a', 'g0-c0-m3')]
+
+
 def test_a_non_positive_timeout_is_refused():
     with pytest.raises(ValueError, match='timeout_s must be > 0'):
         Dispatcher(['a'], timeout_s=0)

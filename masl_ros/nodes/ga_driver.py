@@ -167,8 +167,16 @@ class GaDriver(Node):
                 topic = '/' + cell_id + '/gene_sequence' if cell_id else '/gene_sequence'
                 self._cell_topics[cell_id] = self.create_publisher(GeneSequence, topic,
                                                                    TRIAL_QOS)
-            if self._cell_topics[cell_id].get_subscription_count() > 0:
+        known = self.driver.dispatcher.cells
+        for cell_id, topic in self._cell_topics.items():
+            listening = topic.get_subscription_count() > 0
+            if listening and cell_id not in known:
                 self.driver.dispatcher.add_cell(cell_id)
+                self.get_logger().info(f'cell {cell_id!r} joined')
+            elif not listening and cell_id in known:
+                # Its attempt in flight, if any, goes to the next free cell at once.
+                self.driver.dispatcher.remove_cell(cell_id)
+                self.get_logger().warning(f'cell {cell_id!r} left the graph')
 
     def _dispatch(self) -> None:
         if self.ga.done:
