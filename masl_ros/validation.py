@@ -36,12 +36,14 @@ class Validation:
     """
     One gene sequence on the held-out bank; a failed attempt counts as ``t_max_s``.
 
+    ``times_s`` holds each seed's time (failure: ``t_max_s``), in the bank's order;
     ``outcome_counts`` maps outcome names to counts (only outcomes that occurred);
     ``mean_force_n`` averages every attempt's mean force; ``mean_score`` is Eq. (3).
     """
 
     genes: np.ndarray
     n_seeds: int
+    times_s: np.ndarray
     expected_time_s: float
     time_se_s: float
     success_rate: float
@@ -51,8 +53,9 @@ class Validation:
     results: tuple
 
     def to_dict(self) -> dict:
-        """Return plain JSON-able values (without the per-seed results)."""
+        """Return plain JSON-able values (per-seed times, not the full results)."""
         return {'genes': self.genes.tolist(), 'n_seeds': self.n_seeds,
+                'times_s': self.times_s.tolist(),
                 'expected_time_s': self.expected_time_s, 'time_se_s': self.time_se_s,
                 'success_rate': self.success_rate, 'outcome_counts': dict(self.outcome_counts),
                 'mean_force_n': self.mean_force_n, 'mean_score': self.mean_score}
@@ -71,7 +74,7 @@ def summarize(genes, results, scoring) -> Validation:
         name = Outcome(result.outcome).name
         counts[name] = counts.get(name, 0) + 1
     return Validation(
-        genes=np.array(genes, dtype=float), n_seeds=len(results),
+        genes=np.array(genes, dtype=float), n_seeds=len(results), times_s=times_s,
         expected_time_s=float(times_s.mean()),
         time_se_s=float(times_s.std(ddof=1) / math.sqrt(len(results))),
         success_rate=float(np.mean([r.succeeded for r in results])),
@@ -98,12 +101,33 @@ def validate(cell, sequences, seeds, scoring) -> list:
             for genes in sequences]
 
 
+def paired_difference(validation: Validation, reference: Validation) -> tuple:
+    """
+    Return ``(mean_s, se_s)`` of ``validation``'s time minus ``reference``'s, seed by seed.
+
+    Both must come from the same seeds (``validate`` gives every sequence the same bank);
+    pairing removes the offsets' shared part of the noise from the comparison.
+    """
+    if validation.n_seeds != reference.n_seeds:
+        raise ValueError(f'paired difference needs the same seeds; got {validation.n_seeds} '
+                         f'and {reference.n_seeds} results')
+    difference_s = validation.times_s - reference.times_s
+    return (float(difference_s.mean()),
+            float(difference_s.std(ddof=1) / math.sqrt(len(difference_s))))
+
+
 @dataclass(frozen=True)
 class RunSequences:
-    """The grandparent and each clan's current parent of a stored run, with the GA's view."""
+    """
+    The grandparent and each clan's current parent of a stored run, with the GA's view.
+
+    ``best_clan`` is the clan the GA itself ranks best after its last completed
+    generation (``GenerationSummary.best_clan``; None before any).
+    """
 
     config: GAConfig
     generations_done: int
+    best_clan: object
     labels: tuple
     genes: tuple
     ga_time_s: tuple
@@ -131,6 +155,7 @@ def run_sequences(store, run_id: str) -> RunSequences:
                     else [math.nan] * config.n_clans)
     return RunSequences(
         config=config, generations_done=len(history),
+        best_clan=history[-1].best_clan.clan if history else None,
         labels=('grandparent',) + tuple(f'clan {c} parent' for c in range(config.n_clans)),
         genes=(config.grandparent.copy(),) + tuple(ga.parents),
         ga_time_s=(grandparent_time_s,) + tuple(float(t) for t in clan_times_s))

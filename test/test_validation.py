@@ -12,7 +12,8 @@ from masl_ros.sim.cell import Cell
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 from masl_ros.trial import AttemptResult, Outcome
-from masl_ros.validation import held_out_seeds, run_sequences, summarize, validate
+from masl_ros.validation import (held_out_seeds, paired_difference, run_sequences, summarize,
+                                 validate)
 
 SCORING = Scoring(beta=1.0, t_max_s=10.0, f_max_n=50.0)
 RADIUS = 6
@@ -80,12 +81,24 @@ def test_failures_count_as_t_max_and_the_error_is_the_standard_error_of_the_mean
     results = [AttemptResult(Outcome.SUCCESS, 1.0, 4.0), AttemptResult(Outcome.SUCCESS, 3.0, 6.0),
                AttemptResult(Outcome.FORCE_LIMIT, 0.5, 20.0)]
     v = summarize(np.zeros(3), results, SCORING)
+    np.testing.assert_array_equal(v.times_s, [1.0, 3.0, 10.0])
     assert v.expected_time_s == pytest.approx((1.0 + 3.0 + 10.0) / 3)
     assert v.time_se_s == pytest.approx(np.std([1.0, 3.0, 10.0], ddof=1) / np.sqrt(3))
     assert v.success_rate == pytest.approx(2 / 3)
     assert v.outcome_counts == {'SUCCESS': 2, 'FORCE_LIMIT': 1}
     assert v.mean_force_n == pytest.approx(10.0)
     assert v.mean_score == pytest.approx((0.9 + 0.7 + 0.0) / 3)
+
+
+def test_the_paired_difference_is_taken_seed_by_seed():
+    def times(*times_s):
+        return summarize(np.zeros(3), [AttemptResult(Outcome.SUCCESS, t) for t in times_s],
+                         SCORING)
+    reference = times(1.0, 5.0, 2.0)
+    mean_s, se_s = paired_difference(times(1.5, 5.5, 2.5), reference)
+    assert mean_s == pytest.approx(0.5) and se_s == pytest.approx(0.0)  # a constant shift
+    with pytest.raises(ValueError, match='same seeds'):
+        paired_difference(times(1.0, 2.0), reference)
 
 
 @pytest.mark.parametrize('seeds, message', [
@@ -109,6 +122,7 @@ def test_a_stored_run_gives_the_grandparent_and_each_clans_final_parent(tmp_path
             run_sequences(store, 'other')
     assert sequences.config.to_dict() == config.to_dict()
     assert sequences.generations_done == 3
+    assert sequences.best_clan == outcome.ga.history[-1].best_clan.clan
     assert sequences.labels == ('grandparent', 'clan 0 parent', 'clan 1 parent')
     np.testing.assert_array_equal(sequences.genes[0], config.grandparent)
     np.testing.assert_array_equal(np.array(sequences.genes[1:]), outcome.ga.parents)
