@@ -11,13 +11,17 @@ arm (in the unassisted arm it only watches), so its quality is known for all thr
 Per run, ``<out>/<arm>_seed<S>.json`` holds the learning curve (expected time of the best
 clan per generation), every clan's summary and selection note, the model's GetQuality
 answer at the end and the last /diagnostics values; ``<out>/<arm>_seed<S>.csv`` holds every
-attempt. ``--report`` (re)computes ``<out>/summary.json`` and the PNG from those files.
+attempt. Then every run's final best genes are re-run on ``--fresh`` unseen start offsets
+(seeds 50000 on, the same for every run, in-process ``Cell``), and the model's training
+data at each planning step is read from the logs. ``--report`` skips the runs and
+(re)computes the re-evaluation, ``<out>/summary.json`` and the PNG from the run files.
 """
 
 import argparse
 import csv
 import json
 import os
+import re
 import sqlite3
 import sys
 import time
@@ -40,6 +44,7 @@ ARMS = {'unassisted': 'valve_body_reduced', 'model_ranked': 'valve_body_assisted
 QUALITY_FIELDS = ('n_samples', 'n_sequences', 'fit_error', 'natural_variance', 'fitness',
                   'potential_improvement', 'horizontal_score', 'smoothness_error',
                   'frequency_score', 'quality', 'sampling', 'message')
+FRESH_SEED0 = 50000  # unseen start offsets for re-evaluating the final genes (as docs/results.md)
 ATTEMPT_COLUMNS = ('trial_id', 'repeat', 'generation', 'clan', 'member', 'role', 'origin',
                    'seed', 'cell_id', 'outcome_name', 'time_s', 'mean_force_n', 'score')
 
@@ -92,14 +97,18 @@ def _run_params(study: str, path: str, driver_overrides: dict) -> str:
     Not ``-p`` overrides: rcl lets a file's node-named section win over ``-p key:=value``
     (which is a ``/**`` value), so ``-p seed:=S`` would be ignored for keys in that section.
     """
-    with open(os.path.join(get_package_share_directory('masl_ros'), 'params',
-                           study + '.yaml')) as f:
-        params = yaml.safe_load(f)
+    params = _study_params(study)
     params['ga_driver']['ros__parameters'].update(driver_overrides)
     params['/**']['ros__parameters']['store_path'] = driver_overrides['store_path']
     with open(path, 'w') as f:
         yaml.safe_dump(params, f, default_flow_style=None)
     return path
+
+
+def _study_params(study: str) -> dict:
+    with open(os.path.join(get_package_share_directory('masl_ros'), 'params',
+                           study + '.yaml')) as f:
+        return yaml.safe_load(f)
 
 
 def _controllers(node) -> list:
@@ -174,6 +183,72 @@ def _write_attempts(store_path: str, run_id: str, path: str) -> None:
         writer.writerows(rows)
 
 
+def fits_at_planning(log_dir: str) -> list:
+    """
+    From a run's logs: for each generation planned, the sequences the model had been fitted on.
+
+    A generation is planned when the previous one completes (the driver's ``generation g/N``
+    line); the model that ranks it is the last fit completed before then (``fitted on``).
+    """
+    fits, completed = [], []
+    with open(os.path.join(log_dir, 'model.log')) as f:
+        for line in f:
+            found = re.search(r'\[(\d+\.\d+)\] \[model\]: fitted on (\d+) sequences', line)
+            if found:
+                fits.append((float(found[1]), int(found[2])))
+    with open(os.path.join(log_dir, 'ga_driver.log')) as f:
+        for line in f:
+            found = re.search(r'\[(\d+\.\d+)\] \[ga_driver\]: generation (\d+)/', line)
+            if found:
+                completed.append((float(found[1]), int(found[2])))
+    return [{'generation_planned': done, 'fitted_sequences':
+             max([n for t, n in fits if t < at], default=0)} for at, done in completed]
+
+
+def fresh_evaluation(genes, seeds, t_max_s: float = 10.0, cell=None) -> dict:
+    """Run ``genes`` on unseen start offsets ``seeds``; failure counts as ``t_max_s``."""
+    times_s, outcomes = [], []
+    for seed in seeds:
+        result = cell.run_attempt(np.asarray(genes), int(seed))
+        times_s.append(result.time_s if result.succeeded else t_max_s)
+        outcomes.append(result.outcome.name)
+    return {'seeds': [int(s) for s in seeds], 'time_s_mean': float(np.mean(times_s)),
+            'time_s_sem': float(np.std(times_s, ddof=1) / np.sqrt(len(times_s))),
+            'success_rate': float(np.mean([o == 'SUCCESS' for o in outcomes])),
+            'outcomes': outcomes}
+
+
+def reevaluate(out: str, work_dir: str, n_fresh: int) -> None:
+    """Add the model lag and a fresh evaluation of the final best genes to every run file."""
+    from masl_ros.sim.cell import Cell
+    seeds = range(FRESH_SEED0, FRESH_SEED0 + n_fresh)
+    cell = Cell('valve_body', offset_range_m=0.003, clearance_m=0.001)  # controller defaults
+    try:
+        for file in sorted(os.listdir(out)):
+            if not (file.endswith('.json') and '_seed' in file):
+                continue
+            path = os.path.join(out, file)
+            with open(path) as f:
+                record = json.load(f)
+            logs = os.path.join(work_dir, file[:-len('.json')])
+            if 'fits_at_planning' not in record and os.path.isdir(logs):
+                record['fits_at_planning'] = fits_at_planning(logs)
+            if record.get('fresh_evaluation', {}).get('seeds') != list(seeds):
+                record['fresh_evaluation'] = fresh_evaluation(record['best_genes'], seeds,
+                                                              cell=cell)
+            with open(path, 'w') as f:
+                json.dump(record, f, indent=1)
+            print(f'{file}: fresh {record["fresh_evaluation"]["time_s_mean"]:.2f} s', flush=True)
+        path = os.path.join(out, 'grandparent_fresh.json')
+        grandparent = _study_params(ARMS['unassisted'])['ga_driver']['ros__parameters'][
+            'grandparent']
+        with open(path, 'w') as f:
+            json.dump({'genes': grandparent,
+                       **fresh_evaluation(grandparent, seeds, cell=cell)}, f, indent=1)
+    finally:
+        cell.close()
+
+
 def attempts_to_reach(curve_s, target_s: float, per_generation: int):
     """Return the attempts spent when the best clan first reaches ``target_s``, or None."""
     reached = np.flatnonzero(np.asarray(curve_s) <= target_s + 1e-12)
@@ -191,7 +266,8 @@ def report(out: str, png: str) -> dict:
                 records.setdefault(arm, {})[record['seed']] = record
     seeds = sorted(set.intersection(*(set(r) for r in records.values())))
     summary = {'seeds': seeds, 'arms': {}}
-    targets = {s: records['unassisted'][s]['best_clan_time_s'][-1] for s in seeds}
+    targets = {s: records['unassisted'][s]['best_clan_time_s'][-1] if 'unassisted' in records
+               else float('-inf') for s in seeds}  # without it nothing counts as reached
     curves = {}
     for arm, runs in records.items():
         times = np.array([runs[s]['best_clan_time_s'] for s in seeds])
@@ -214,6 +290,16 @@ def report(out: str, png: str) -> dict:
                               for k in ('fitness', 'horizontal_score', 'frequency_score',
                                         'quality', 'n_sequences')},
             'wall_s': [runs[s]['wall_s'] for s in seeds],
+            'fresh_time_s': [runs[s].get('fresh_evaluation', {}).get('time_s_mean')
+                             for s in seeds],
+            'fresh_success': [runs[s].get('fresh_evaluation', {}).get('success_rate')
+                              for s in seeds],
+            'fitted_sequences_at_planning': [
+                [p['fitted_sequences'] for p in runs[s].get('fits_at_planning', [])]
+                for s in seeds],
+            'model_children_per_generation': [
+                [runs[s]['children_by_origin'].get(str(g), {}).get('model', 0)
+                 for g in range(len(runs[s]['best_clan_time_s']))] for s in seeds],
         }
     grandparent_s = float(np.mean([r['grandparent_time_s'] for runs in records.values()
                                    for r in runs.values()]))
@@ -237,6 +323,8 @@ def main(argv=None) -> int:
     parser.add_argument('--work', default='/tmp/study_assist_work',
                         help='stores and process logs of every run (not committed)')
     parser.add_argument('--report', action='store_true', help='only summarise existing runs')
+    parser.add_argument('--fresh', type=int, default=40,
+                        help='re-run each final best gene sequence on this many unseen seeds')
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     overrides = {'n_generations': args.generations} if args.generations else {}
@@ -256,6 +344,8 @@ def main(argv=None) -> int:
                       f'Phi={q.get("frequency_score", float("nan")):.3f} '
                       f'Q={q.get("quality", float("nan")):.3f} '
                       f'on {q.get("n_sequences")} sequences', flush=True)
+    if args.fresh:
+        reevaluate(args.out, args.work, args.fresh)
     print(json.dumps(report(args.out, args.png), indent=1))
     return 0
 
