@@ -50,6 +50,7 @@ HIDDEN_LAYER_SIZES = (20, 10)
 MAX_EPOCHS = 5000
 GRID_STEP = 0.1
 HALF_WIDTH = 1
+MODEL_SEEDS = 5  # further network initialisations: how much of Q is the initialisation
 SAMPLE_COLUMNS = ('sample', 'repeat', 'seed', 'first', 'second', 'outcome', 'time_s',
                   'mean_force_n', 'score')
 QUALITY_FIELDS = ('fit_error', 'natural_variance', 'fitness', 'potential_improvement',
@@ -212,7 +213,8 @@ def _settings(args) -> dict:
             'generations': args.generations, 'clans': args.clans, 'children': args.children,
             'seed': args.seed, 'check_seeds': args.check_seeds,
             'search_bounds': SEARCH_BOUNDS, 'hidden_layer_sizes': list(HIDDEN_LAYER_SIZES),
-            'max_epochs': MAX_EPOCHS, 'grid_step': GRID_STEP, 'half_width': HALF_WIDTH,
+            'max_epochs': MAX_EPOCHS, 'model_seeds': MODEL_SEEDS, 'grid_step': GRID_STEP,
+            'half_width': HALF_WIDTH,
             'scoring': {'beta': SCORING.beta, 't_max_s': SCORING.t_max_s,
                         'f_max_n': SCORING.f_max_n}}
 
@@ -279,11 +281,14 @@ def report(args) -> dict:
     check = _load_json(os.path.join(args.out, 'check.json'))
     surfaces = {}
     curves = {}
+    q_by_model_seed = {}
     for i, pair in enumerate(PAIRS):
         rows = _read_csv(os.path.join(args.out, f'samples_{pair}.csv'))
         random_state = int(_seeds(args.seed, (1, i), 1)[0])
         model, quality = fit_and_assess(pair, rows, random_state)
         _, one_hidden = fit_and_assess(pair, rows, random_state, hidden_layer_sizes=(10,))
+        q_by_model_seed[pair] = [fit_and_assess(pair, rows, int(seed))[1].quality
+                                 for seed in _seeds(args.seed, (4, i), MODEL_SEEDS)]
         runs = [_load_json(os.path.join(args.out, f'ga_{pair}_run{k}.json'))
                 for k in range(args.runs)]
         curves[pair] = np.array([r['best_clan_time_s'] for r in runs])
@@ -301,6 +306,7 @@ def report(args) -> dict:
             'quality_one_hidden_layer_10': {k: _plain(getattr(one_hidden, k))
                                             for k in QUALITY_FIELDS},
             'model_iterations': int(model.n_iter_),
+            'q_over_model_seeds': _spread(q_by_model_seed[pair]),
             'grandparent_time_s': _spread(before), 'final_best_clan_time_s': _spread(after),
             'improvement_s': _spread(np.subtract(before, after)),
             'winners_check_time_s': _spread([w['time_s'] for w in winners]),
@@ -313,6 +319,8 @@ def report(args) -> dict:
     summary['grandparent_check'] = check['grandparent']
     summary['ranking_by_q'] = sorted(PAIRS, key=lambda p: -summary['pairs'][p][
         'quality_score_units']['quality'])
+    firsts = [max(PAIRS, key=lambda p: q_by_model_seed[p][j]) for j in range(MODEL_SEEDS)]
+    summary['first_by_q_over_model_seeds'] = {p: firsts.count(p) for p in PAIRS}
     _dump_json(os.path.join(args.out, 'summary.json'), summary)
     _write_table(os.path.join(args.out, 'table.csv'), summary)
     _figure(args, surfaces, curves, summary)
@@ -366,8 +374,11 @@ def _figure(args, surfaces: dict, curves: dict, summary: dict) -> None:
         axes = pair_axes(pair)
         heat = figure.add_subplot(2, 3, column + 1)
         image = heat.imshow(surface_s.T, origin='lower', aspect='auto', cmap='viridis',
-                            extent=(lo[axes[0]], hi[axes[0]], lo[axes[1]], hi[axes[1]]))
-        figure.colorbar(image, ax=heat, label='model: expected time t_max(1 - S) (s)')
+                            extent=(lo[axes[0]], hi[axes[0]], lo[axes[1]], hi[axes[1]]),
+                            vmin=0.0, vmax=SCORING.t_max_s)
+        figure.colorbar(image, ax=heat, extend='both',
+                        label=f'model: t_max(1 - S) (s), colours clipped; range '
+                              f'[{surface_s.min():.0f}, {surface_s.max():.0f}] s')
         heat.scatter([r['first'] for r in rows[::args.repeats]],
                      [r['second'] for r in rows[::args.repeats]], s=4, c='white', alpha=0.5,
                      label='samples')
