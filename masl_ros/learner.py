@@ -1,5 +1,6 @@
 """The model node's memory: every logged attempt, when to refit, and the last fitted model."""
 
+import collections
 import threading
 import time
 from typing import Callable, NamedTuple, Optional
@@ -22,11 +23,12 @@ class NotTrained(RuntimeError):
 
 
 class Fit(NamedTuple):
-    """A fitted model and the data it was fitted on."""
+    """A fitted model, the data it was fitted on, and the attempts of each run in it."""
 
     model: PerformanceModel
     data: TrainingSet
     fit_time_s: float
+    run_attempts: dict
 
 
 class Learner:
@@ -57,9 +59,10 @@ class Learner:
         self.refit_every = refit_every
         self.min_sequences = min_sequences
         self._lock = threading.Lock()
+        self._fitting = threading.Lock()  # one fit at a time: background or on demand
         self._keys = set()
-        self._genes = []
-        self._scores = []
+        self._rows = []  # (key, genes, score)
+        self._run_attempts = collections.Counter()
         self._sequences = set()
         self._generation = -1
         self._sequences_at_fit = 0
@@ -69,7 +72,7 @@ class Learner:
     @property
     def n_attempts(self) -> int:
         """Count the attempts logged so far."""
-        return len(self._scores)
+        return len(self._rows)
 
     @property
     def n_sequences(self) -> int:
@@ -86,8 +89,8 @@ class Learner:
             if key in self._keys:
                 return False
             self._keys.add(key)
-            self._genes.append(row)
-            self._scores.append(score)
+            self._rows.append((tuple(key), row, score))
+            self._run_attempts[key[0]] += 1
             self._sequences.add(row.tobytes())
             self._generation = max(self._generation, generation)
         return True
@@ -107,22 +110,52 @@ class Learner:
         return self._snapshot()[0]
 
     def _snapshot(self) -> tuple:
-        """Return the training set with the sequence count and generation it holds."""
+        """
+        Return the training set with the counts it holds.
+
+        Attempts are taken in key order, not arrival order, so that the same attempts
+        always give the same training set (and, seeded, the same model).
+        """
         with self._lock:
-            genes, scores = np.array(self._genes), np.array(self._scores)
+            rows = sorted(self._rows, key=lambda r: r[0])
             sequences, generation = self.n_sequences, self._generation
-        if len(scores) == 0:
+            run_attempts = dict(self._run_attempts)
+        if not rows:
             raise NotTrained('nothing to fit: no attempts logged')
-        return group_repeats(genes, scores), sequences, generation
+        data = group_repeats(np.array([r[1] for r in rows]), np.array([r[2] for r in rows]))
+        return data, sequences, generation, run_attempts
 
     def refit(self) -> Fit:
         """Fit a new model on everything logged so far and make it the one that answers."""
-        data, sequences, generation = self._snapshot()
-        started = time.perf_counter()
-        model = self.make_model(self.lo, self.hi).fit(data.genes, data.mean)
-        self.fit = Fit(model, data, time.perf_counter() - started)
-        self._sequences_at_fit, self._generation_at_fit = sequences, generation
-        return self.fit
+        with self._fitting:
+            data, sequences, generation, run_attempts = self._snapshot()
+            started = time.perf_counter()
+            model = self.make_model(self.lo, self.hi).fit(data.genes, data.mean)
+            self.fit = Fit(model, data, time.perf_counter() - started, run_attempts)
+            self._sequences_at_fit, self._generation_at_fit = sequences, generation
+            return self.fit
+
+    def fit_covering(self, run_id: str, min_attempts: int, timeout_s: float) -> Fit:
+        """
+        Return a fit on at least ``min_attempts`` attempts of ``run_id``, refitting if needed.
+
+        Waits up to ``timeout_s`` for attempts still on their way. A driver asking with
+        the count it has committed so ranks on exactly the data it has, whatever the
+        timing of results and background fits.
+        """
+        deadline = time.monotonic() + timeout_s
+        while self._run_attempts[run_id] < min_attempts:
+            if time.monotonic() > deadline:
+                raise NotTrained(f'has {self._run_attempts[run_id]} of the {min_attempts} '
+                                 f'attempts of run {run_id!r} after {timeout_s:g} s')
+            time.sleep(0.005)
+        if self.n_sequences < self.min_sequences:
+            self._fitted()  # raises NotTrained with the counts
+        with self._fitting:
+            fit = self.fit
+            if fit is not None and fit.run_attempts.get(run_id, 0) >= min_attempts:
+                return fit
+        return self.refit()
 
     def _fitted(self) -> Fit:
         fit = self.fit
@@ -131,18 +164,26 @@ class Learner:
                              f'sequences logged, {self.min_sequences} sequences needed')
         return fit
 
-    def predict(self, candidates) -> np.ndarray:
-        """Predict the score of each candidate gene sequence (rows)."""
-        return self._fitted().model.predict(candidates)
+    def _fit_for(self, run_id: str, min_attempts: int, timeout_s: float) -> Fit:
+        if min_attempts > 0:
+            return self.fit_covering(run_id, min_attempts, timeout_s)
+        return self._fitted()
 
-    def quality(self, reference=None, grid_step: float = 0.1,
-                half_width: int = 1) -> ModelQuality:
+    def predict(self, candidates, run_id: str = '', min_attempts: int = 0,
+                timeout_s: float = 5.0) -> np.ndarray:
+        """Predict the score of each candidate gene sequence (rows); see ``fit_covering``."""
+        return self._fit_for(run_id, min_attempts, timeout_s).model.predict(candidates)
+
+    def quality(self, reference=None, grid_step: float = 0.1, half_width: int = 1,
+                run_id: str = '', min_attempts: int = 0,
+                timeout_s: float = 5.0) -> ModelQuality:
         """
         Compute Eqs. (4)-(11) for the last fit, on a surface through ``reference``.
 
-        The default reference is the logged sequence with the best mean score.
+        The default reference is the logged sequence with the best mean score; see
+        ``fit_covering`` for ``run_id`` and ``min_attempts``.
         """
-        fit = self._fitted()
+        fit = self._fit_for(run_id, min_attempts, timeout_s)
         if reference is None or len(reference) == 0:
             reference = fit.data.genes[int(np.argmax(fit.data.mean))]
         return assess_quality(fit.model.predict, fit.data, self.lo, self.hi, self.mutable,

@@ -54,8 +54,12 @@ def to_unit(genes, lo, hi):
 
 
 def from_unit(unit, lo, hi):
-    """Map [-1, 1] coordinates back to genes (the inverse of :func:`to_unit`)."""
-    return (lo + hi) / 2 + unit * (hi - lo) / 2
+    """
+    Map [-1, 1] coordinates back to genes (the inverse of :func:`to_unit`).
+
+    Held inside ``[lo, hi]``: at +-1 rounding would otherwise land a hair outside.
+    """
+    return np.clip((lo + hi) / 2 + np.asarray(unit) * (hi - lo) / 2, lo, hi)
 
 
 def _seed(random_state):

@@ -1,19 +1,9 @@
 # Valve body, the paper's unassisted run (Fig. 3-4): 4 clans x 10 children x 5 repeats x 20 generations = 4400 attempts.
-# Used by: ga_driver and model (shared keys under /**), e.g.
+# Used by: ga_driver and model (a section each, shared keys under /** at the end), e.g.
 #   ros2 run masl_ros ga_driver --ros-args --params-file <share>/params/valve_body.yaml
 #   ros2 run masl_ros model --ros-args --params-file <share>/params/valve_body.yaml
 # Genes: one spiral stage (docs/genes.md); force_n (1), radius_m (6), speed_m_s (7) and
 # turns (8) evolve, the other elements stay at the grandparent's values.
-/**:
-  ros__parameters:
-    task: valve_body
-    store_path: masl_trials.db
-    gene_lo: [1.0, 1.0, 0.1, 5.0, 0.2, 0.0005, 0.0005, 0.001, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    gene_hi: [1.0, 40.0, 30.0, 150.0, 5.0, 0.03, 0.02, 0.05, 20.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    mutable: [false, true, false, false, false, false, true, true, true, false, false, false, false, false, false, false, false, false, false, false]
-    beta: 1.0
-    t_max_s: 10.0
-    f_max_n: 50.0
 ga_driver:
   ros__parameters:
     run_id: valve_body
@@ -42,3 +32,15 @@ model:
     min_sequences: 5
     grid_step: 0.1
     filter_half_width: 1
+# Shared by both nodes; last, so that `-p name:=value` on the command line overrides any
+# value of this file (rcl applies node entries in the order they first appear).
+/**:
+  ros__parameters:
+    task: valve_body
+    store_path: masl_trials.db
+    gene_lo: [1.0, 1.0, 0.1, 5.0, 0.2, 0.0005, 0.0005, 0.001, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    gene_hi: [1.0, 40.0, 30.0, 150.0, 5.0, 0.03, 0.02, 0.05, 20.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    mutable: [false, true, false, false, false, false, true, true, true, false, false, false, false, false, false, false, false, false, false, false]
+    beta: 1.0
+    t_max_s: 10.0
+    f_max_n: 50.0

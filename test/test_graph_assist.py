@@ -6,7 +6,7 @@ from graph_helpers import Inbox
 from masl_interfaces.msg import GenerationSummary
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.ga_driver import GaDriver, LATCHED
-from masl_ros.nodes.graph import wait_until
+from masl_ros.nodes.graph import InProcessGraph, wait_until
 from masl_ros.nodes.model import Model
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
@@ -15,9 +15,10 @@ SMALL_RUN = {'n_clans': 1, 'n_children': 3, 'n_repeats': 2, 'n_generations': 3,
              'warmup_generations': 1, 'candidate_pool': 50, 'model_timeout_s': 5.0}
 
 
-def run_assisted(in_process, tmp_path, assist, with_model):
+def run_assisted(in_process, tmp_path, assist, with_model, cells=1):
     store = str(tmp_path / 'trials.db')
-    in_process.add(Controller, namespace='cell_1')
+    for i in range(1, cells + 1):
+        in_process.add(Controller, namespace=f'cell_{i}')
     if with_model:
         in_process.add(Model, parameters={'store_path': store, 'min_sequences': 3})
     probe = in_process.plain_node('probe')
@@ -46,3 +47,17 @@ def test_without_a_model_node_the_driver_falls_back_and_says_so(in_process, tmp_
 def test_quality_gated_gives_the_model_a_share_that_follows_its_quality(in_process, tmp_path):
     selections, _ = run_assisted(in_process, tmp_path, 'quality_gated', with_model=True)
     assert all(s.startswith('Q=') and 'ranked by the model' in s for s in selections[1:])
+
+
+def test_an_assisted_run_is_reproducible_whichever_cell_answers_first(ros_domain, tmp_path):
+    plans = []
+    for attempt in ('first', 'second'):
+        (tmp_path / attempt).mkdir()
+        with InProcessGraph(ros_domain) as graph:
+            _, driver = run_assisted(graph, tmp_path / attempt, 'model_ranked',
+                                     with_model=True, cells=2)
+            plan = driver.store.load_plan('model_ranked')
+            plans.append({trial_id: trial.genes.tolist() for trial_id, trial in plan.items()})
+            assert {a.cell_id for a in driver.store.attempts('model_ranked')} == {
+                'cell_1', 'cell_2'}
+    assert plans[0] == plans[1]

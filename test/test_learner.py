@@ -1,5 +1,7 @@
 """The model node's memory: attempts logged once, refit policies, answers before and after fits."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -177,3 +179,35 @@ def test_quality_defaults_to_a_surface_through_the_best_mean_sequence(monkeypatc
     np.testing.assert_array_equal(references[2], genes(4))
     assert default.quality == empty.quality
     assert default.n_sequences == explicit.n_sequences == 6
+
+
+def test_a_request_naming_min_attempts_waits_for_them_and_fits_on_them():
+    learner = make_learner(min_sequences=3)
+    log_sequences(learner, 3, repeats=2)
+    learner.refit()
+    late = threading.Timer(0.2, log_sequences, (learner, 2), {'repeats': 2, 'start': 3})
+    late.start()
+    scores = learner.predict([genes(9)], run_id='run', min_attempts=10, timeout_s=10.0)
+    late.join()
+    assert scores.shape == (1,)
+    assert learner.fit.run_attempts == {'run': 10}
+
+
+def test_a_request_whose_attempts_never_arrive_is_refused_with_the_counts():
+    learner = make_learner(min_sequences=3)
+    log_sequences(learner, 3, repeats=2)
+    with pytest.raises(NotTrained, match="has 6 of the 8 attempts of run 'run'"):
+        learner.predict([genes(9)], run_id='run', min_attempts=8, timeout_s=0.05)
+
+
+def test_the_same_attempts_in_another_arrival_order_give_the_same_model():
+    attempts = [(key(i, r), genes(i), success(1.0 + 0.3 * i + 0.1 * r))
+                for i in range(6) for r in range(2)]
+    predictions = []
+    for order in (attempts, attempts[::-1]):
+        learner = make_learner(min_sequences=3)
+        for attempt in order:
+            learner.add(*attempt)
+        predictions.append(learner.predict([genes(9), genes(10)], run_id='run',
+                                           min_attempts=12))
+    np.testing.assert_array_equal(predictions[0], predictions[1])

@@ -140,3 +140,10 @@ def test_a_random_state_of_another_type_is_refused():
     genes, time_s = smooth_task(20, np.random.default_rng(4))
     with pytest.raises(TypeError, match='random_state'):
         small_model(random_state=np.random.RandomState(0)).fit(genes, time_s)
+
+
+def test_grid_edges_map_back_exactly_inside_the_bounds():
+    lo, hi = np.array([0.005, 0.002]), np.array([0.04, 0.012])
+    genes = from_unit(np.array([[-1.0, -1.0], [1.0, 1.0]]), lo, hi)
+    assert np.all(genes >= lo) and np.all(genes <= hi)
+    np.testing.assert_array_equal(genes, [lo, hi])

@@ -133,16 +133,22 @@ class GaDriver(Node):
                                f'{self.config["model_timeout_s"]} s')
         return future.result()
 
+    def _model_sync(self) -> dict:
+        """Ask the model to cover every attempt committed so far: reproducible rankings."""
+        run_id = self.config['run_id']
+        return {'run_id': run_id, 'min_attempts': self.store.count(run_id)}
+
     def _predict_scores(self, candidates: np.ndarray):
         response = self._call(self._predict, Predict.Request(
-            gene_length=candidates.shape[1], genes=candidates.ravel().tolist()))
+            gene_length=candidates.shape[1], genes=candidates.ravel().tolist(),
+            **self._model_sync()))
         if not response.success:
             raise RuntimeError(response.message)
         return np.asarray(response.scores)
 
     def _model_quality(self):
         response = self._call(self._quality, GetQuality.Request(
-            reference_genes=self.ga.best_genes.tolist()))
+            reference_genes=self.ga.best_genes.tolist(), **self._model_sync()))
         if not response.success:
             raise RuntimeError(response.message)
         return response.quality

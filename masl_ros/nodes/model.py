@@ -40,6 +40,8 @@ PARAMETERS = (
     ParamSpec('min_sequences', 5, 'Distinct sequences needed before the first fit.', 1, 100000),
     ParamSpec('grid_step', 0.1, 'Quality surface grid step h in [-1, 1] units.', 0.01, 1.0),
     ParamSpec('filter_half_width', 1, 'Quality low-pass half-width k, samples.', 1, 100),
+    ParamSpec('sync_timeout_s', 5.0, 'How long a request naming min_attempts waits for '
+              'attempts still on their way, s.', 0.0, 600.0),
     ParamSpec('diagnostics_period_s', 1.0, 'Period of the /diagnostics status, s.', 0.1, 3600.0),
 )
 
@@ -142,7 +144,8 @@ class Model(Node):
             return response
         try:
             response.scores = self.learner.predict(
-                np.asarray(request.genes).reshape(-1, n)).tolist()
+                np.asarray(request.genes).reshape(-1, n), request.run_id,
+                request.min_attempts, self.config['sync_timeout_s']).tolist()
         except (NotTrained, ValueError) as error:
             response.message = str(error)
             return response
@@ -157,7 +160,8 @@ class Model(Node):
             quality = self.learner.quality(
                 np.asarray(request.reference_genes),
                 request.grid_step or self.config['grid_step'],
-                request.filter_half_width or self.config['filter_half_width'])
+                request.filter_half_width or self.config['filter_half_width'],
+                request.run_id, request.min_attempts, self.config['sync_timeout_s'])
         except (NotTrained, ValueError) as error:
             response.message = str(error)
             return response
