@@ -101,6 +101,11 @@ class TrialData:
     mean_force_n: np.ndarray
     score: np.ndarray
 
+    def result(self, i: int) -> AttemptResult:
+        """Return attempt ``i`` as an AttemptResult (the fields a score reads)."""
+        return AttemptResult(Outcome(int(self.outcome[i])), float(self.time_s[i]),
+                             float(self.mean_force_n[i]))
+
 
 def _canonical(config) -> str:
     return json.dumps(config, sort_keys=True, allow_nan=False)

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from masl_ros.ga import ClanGA
+from masl_ros.ga import Attempt, ClanGA, Trial
 from masl_ros.gene_space import GAConfig
 from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.trial import AttemptResult, Outcome
@@ -170,3 +170,13 @@ def test_attempts_committed_before_a_kill_9_are_all_there(tmp_path):
     with TrialStore(path) as store:
         assert store.count('run') >= 30
         assert len({a.key for a in store.attempts('run')}) == store.count('run')
+
+
+def test_a_dataset_row_reads_back_as_the_attempt_result_it_stored(tmp_path):
+    with TrialStore(tmp_path / 'trials.db') as store:
+        store.open_run('r', {'k': 1}, task='valve_body')
+        trial = Trial('g0-c0-m0', 0, 0, 0, [1.0, 2.0])
+        result = AttemptResult(Outcome.FORCE_LIMIT, 1.5, 7.25, 30.0, 1, 'force')
+        store.record(Attempt('r', trial, 0, 5), result, 0.0)
+        row = store.dataset(task='valve_body').result(0)
+    assert (row.outcome, row.time_s, row.mean_force_n) == (Outcome.FORCE_LIMIT, 1.5, 7.25)

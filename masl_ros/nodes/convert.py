@@ -81,3 +81,17 @@ def summary_msg(run_id: str, summary, generations: int, attempts_done: int,
             sigma=[float(s) for s in clan.sigma_next],
             parent_genes=[float(g) for g in clan.best_genes], selection=clan.note))
     return msg
+
+
+# ModelQuality fields that GetQuality.Response carries under the same name.
+QUALITY_FIELDS = ('n_samples', 'n_sequences', 'fit_error', 'natural_variance', 'fitness',
+                  'potential_improvement', 'horizontal_score', 'smoothness_error',
+                  'frequency_score', 'quality', 'sampling')
+
+
+def quality_response(quality, response):
+    """Copy every component of a ``masl_ros.quality.ModelQuality`` into a GetQuality answer."""
+    for name in QUALITY_FIELDS:
+        setattr(response, name, getattr(quality, name))
+    response.mutable_axes = list(quality.mutable_axes)
+    return response

@@ -1,22 +1,20 @@
 """The GA driver (PC side): evolves gene sequences, sends attempts to cells, logs every result."""
 
-import threading
 import time
 
 import numpy as np
-from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import Float64MultiArray
 
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
-from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.ga import AttemptKey
 from masl_ros.gene_space import ConfigError, GAConfig
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
+from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
 from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
@@ -66,6 +64,12 @@ PARAMETERS = (
 )
 
 
+# Parameters that are GAConfig fields of the same name (the bounds are gene_lo, gene_hi).
+GA_PARAMETERS = ('mutable', 'sigma0', 'grandparent', 'n_clans', 'n_children', 'n_repeats',
+                 'n_generations', 'lambda_s', 'lambda_f', 'beta', 't_max_s', 'f_max_n', 'seed',
+                 'common_offsets')
+
+
 class GaDriver(Node):
     """Feeds the clan GA with results as they arrive; every attempt is committed first."""
 
@@ -73,21 +77,13 @@ class GaDriver(Node):
         super().__init__('ga_driver', **kwargs)
         self.config = p = declare_parameters(self, PARAMETERS)
         try:
-            self.ga_config = GAConfig(
-                lo=p['gene_lo'], hi=p['gene_hi'], mutable=p['mutable'], sigma0=p['sigma0'],
-                grandparent=p['grandparent'], n_clans=p['n_clans'],
-                n_children=p['n_children'], n_repeats=p['n_repeats'],
-                n_generations=p['n_generations'], lambda_s=p['lambda_s'],
-                lambda_f=p['lambda_f'], beta=p['beta'], t_max_s=p['t_max_s'],
-                f_max_n=p['f_max_n'], seed=p['seed'], common_offsets=p['common_offsets'])
+            self.ga_config = GAConfig(lo=p['gene_lo'], hi=p['gene_hi'],
+                                      **{name: p[name] for name in GA_PARAMETERS})
         except ConfigError as error:
             raise ParameterError(f'inconsistent GA parameters for {self.get_name()}:\n'
                                  f'  {error}') from error
-        self._models = ReentrantCallbackGroup()
-        self._predict = self.create_client(Predict, p['model_node'] + '/predict',
-                                           callback_group=self._models)
-        self._quality = self.create_client(GetQuality, p['model_node'] + '/get_quality',
-                                           callback_group=self._models)
+        self.model = ModelClient(self, p['model_node'], p['model_timeout_s'], p['run_id'],
+                                 lambda: self.store.count(p['run_id']))
         self.store = TrialStore(p['store_path'])
         try:
             self.driver = Driver(self.store, p['run_id'], self.ga_config, self._strategy(),
@@ -113,45 +109,13 @@ class GaDriver(Node):
     def _strategy(self):
         p = self.config
         if p['assist'] == 'model_ranked':
-            return ModelRanked(self._predict_scores, p['candidate_pool'],
+            return ModelRanked(self.model.predict_scores, p['candidate_pool'],
                                p['warmup_generations'])
         if p['assist'] == 'quality_gated':
-            return QualityGated(self._predict_scores, self._model_quality, p['candidate_pool'],
-                                p['warmup_generations'], p['min_random'])
+            return QualityGated(self.model.predict_scores,
+                                lambda: self.model.quality(self.ga.best_genes),
+                                p['candidate_pool'], p['warmup_generations'], p['min_random'])
         return Unassisted()
-
-    def _call(self, client, request):
-        """Call a model service from a GA callback; None when it does not answer in time."""
-        if not client.service_is_ready():
-            raise RuntimeError(f'{client.srv_name} is not on the graph')
-        answered = threading.Event()
-        future = client.call_async(request)
-        future.add_done_callback(lambda _: answered.set())
-        if not answered.wait(self.config['model_timeout_s']):
-            client.remove_pending_request(future)
-            raise TimeoutError(f'{client.srv_name} did not answer within '
-                               f'{self.config["model_timeout_s"]} s')
-        return future.result()
-
-    def _model_sync(self) -> dict:
-        """Ask the model to cover every attempt committed so far: reproducible rankings."""
-        run_id = self.config['run_id']
-        return {'run_id': run_id, 'min_attempts': self.store.count(run_id)}
-
-    def _predict_scores(self, candidates: np.ndarray):
-        response = self._call(self._predict, Predict.Request(
-            gene_length=candidates.shape[1], genes=candidates.ravel().tolist(),
-            **self._model_sync()))
-        if not response.success:
-            raise RuntimeError(response.message)
-        return np.asarray(response.scores)
-
-    def _model_quality(self):
-        response = self._call(self._quality, GetQuality.Request(
-            reference_genes=self.ga.best_genes.tolist(), **self._model_sync()))
-        if not response.success:
-            raise RuntimeError(response.message)
-        return response.quality
 
     def _log_selection(self) -> None:
         if self.ga.done:

@@ -13,7 +13,7 @@ from masl_ros.ga import AttemptKey, parse_trial_id
 from masl_ros.learner import Learner, NotTrained, REFIT_POLICIES
 from masl_ros.model import PerformanceModel
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
-from masl_ros.nodes.convert import attempt_of
+from masl_ros.nodes.convert import attempt_of, quality_response
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
 from masl_ros.scoring import Scoring
@@ -88,7 +88,7 @@ class Model(Node):
             logged = store.dataset(task=self.config['task'] or None)
         for i in range(len(logged.score)):
             key = AttemptKey(logged.run_id[i], logged.trial_id[i], int(logged.repeat[i]))
-            self._add(key, logged.genes[i], attempt_of_row(logged, i))
+            self._add(key, logged.genes[i], logged.result(i))
         self.get_logger().info(f'learned {self.learner.n_attempts} attempts '
                                f'({self.learner.n_sequences} sequences) from {path}')
 
@@ -167,19 +167,7 @@ class Model(Node):
             return response
         response.success = True
         response.message = quality.sampling
-        response.n_samples = quality.n_samples
-        response.n_sequences = quality.n_sequences
-        response.fit_error = quality.fit_error
-        response.natural_variance = quality.natural_variance
-        response.fitness = quality.fitness
-        response.potential_improvement = quality.potential_improvement
-        response.horizontal_score = quality.horizontal_score
-        response.smoothness_error = quality.smoothness_error
-        response.frequency_score = quality.frequency_score
-        response.quality = quality.quality
-        response.mutable_axes = list(quality.mutable_axes)
-        response.sampling = quality.sampling
-        return response
+        return quality_response(quality, response)
 
     def _publish_diagnostics(self) -> None:
         fit = self.learner.fit
@@ -204,13 +192,6 @@ class Model(Node):
         self._stopping.set()
         self._trainer.join(timeout=60.0)
         return super().destroy_node()
-
-
-def attempt_of_row(logged, i):
-    """Return row ``i`` of a store dataset as an AttemptResult (only what scoring reads)."""
-    from masl_ros.trial import AttemptResult, Outcome
-    return AttemptResult(Outcome(int(logged.outcome[i])), float(logged.time_s[i]),
-                         float(logged.mean_force_n[i]))
 
 
 def main(args=None):

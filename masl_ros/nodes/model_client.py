@@ -1,0 +1,60 @@
+"""The GA driver's side of the model node: its predict and quality services as plain calls."""
+
+import threading
+from typing import Callable
+
+import numpy as np
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.node import Node
+
+from masl_interfaces.srv import GetQuality, Predict
+
+
+class ModelClient:
+    """
+    Call the model node from inside a GA callback and wait for the answer.
+
+    Its clients have a callback group of their own, so the answer is handled while the
+    calling callback waits (the node must spin in a multi-threaded executor). Every
+    request names the run and the attempts committed so far: the model answers from a
+    fit on exactly those, which makes assisted runs reproducible. Failures raise; the
+    child-selection strategies then fall back to unassisted children and say why.
+    """
+
+    def __init__(self, node: Node, model_node: str, timeout_s: float, run_id: str,
+                 committed: Callable[[], int]):
+        group = ReentrantCallbackGroup()
+        self._predict = node.create_client(Predict, model_node + '/predict',
+                                           callback_group=group)
+        self._quality = node.create_client(GetQuality, model_node + '/get_quality',
+                                           callback_group=group)
+        self.timeout_s = timeout_s
+        self.run_id = run_id
+        self.committed = committed
+
+    def predict_scores(self, candidates: np.ndarray) -> np.ndarray:
+        """Return the model's predicted Eq. (3) score of each candidate (rows)."""
+        response = self._call(self._predict, Predict.Request(
+            gene_length=candidates.shape[1], genes=candidates.ravel().tolist(),
+            run_id=self.run_id, min_attempts=self.committed()))
+        return np.asarray(response.scores)
+
+    def quality(self, reference: np.ndarray) -> float:
+        """Return the model's Q (Eq. 11) on the surface through ``reference``."""
+        return self._call(self._quality, GetQuality.Request(
+            reference_genes=reference.tolist(), run_id=self.run_id,
+            min_attempts=self.committed())).quality
+
+    def _call(self, client, request):
+        if not client.service_is_ready():
+            raise RuntimeError(f'{client.srv_name} is not on the graph')
+        answered = threading.Event()
+        future = client.call_async(request)
+        future.add_done_callback(lambda _: answered.set())
+        if not answered.wait(self.timeout_s):
+            client.remove_pending_request(future)
+            raise TimeoutError(f'{client.srv_name} did not answer within {self.timeout_s} s')
+        response = future.result()
+        if not response.success:
+            raise RuntimeError(response.message)
+        return response
