@@ -1,0 +1,208 @@
+"""The pentagonal puzzle: a pentagonal piece into a round lip, then rotated into its pocket."""
+
+import math
+
+import numpy as np
+import pybullet
+
+from masl_ros.genes import Primitive, stage_genes
+from masl_ros.sim.box_walls import polygon_hole_boxes, static_boxes
+from masl_ros.tasks.base import register_task, Task, tool_down_pose
+
+SIDES = 5
+SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
+HALF_SECTOR_RAD = SECTOR_RAD / 2.0
+
+
+def _rotation_z(angle_rad):
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@register_task
+class PentagonPuzzle(Task):
+    """
+    A pentagonal prism into a housing: a round, chamfered lip over a pentagonal pocket.
+
+    The piece (inradius ``piece_inradius_m``) first drops into the lip, a counterbore
+    ``lip_depth_m`` deep whose diameter is the piece's circumdiameter plus
+    ``lip_clearance_m``; on the lip's floor (the ledge) it only goes further when its
+    rotation about z matches the pocket below, whose width across flats is the piece's
+    plus ``pocket_clearance_m``, within :attr:`rotation_tolerance_rad` (centred piece).
+    Start uncertainty: lateral offsets uniform in [-offset_range_m, offset_range_m] on
+    world x and y and a rotation uniform in [-rotation_range_rad, rotation_range_rad]
+    about world z, added to ``nominal_offset_xy_m`` and ``nominal_rotation_rad``.
+    Assembled when the piece's end face is at least ``insertion_depth_m`` below the ledge
+    (only the matching rotation gets it there).
+    """
+
+    name = 'pentagon_puzzle'
+    tool_file = 'tool_pentagon.urdf.xml'
+
+    def __init__(self, piece_inradius_m=0.008, piece_length_m=0.02, lip_clearance_m=0.0005,
+                 lip_depth_m=0.003, lip_chamfer_m=0.001, pocket_clearance_m=0.0016,
+                 pocket_depth_m=0.006, fixture_position=(0.5, 0.0, 0.2),
+                 approach_gap_m=0.001, offset_range_m=0.002, rotation_range_rad=0.35,
+                 nominal_offset_xy_m=(0.0, 0.0), nominal_rotation_rad=0.0,
+                 insertion_depth_m=0.0005, contact_stiffness_n_m=1e4, friction=0.3):
+        positive = {'piece_inradius_m': piece_inradius_m, 'piece_length_m': piece_length_m,
+                    'lip_clearance_m': lip_clearance_m, 'pocket_clearance_m':
+                    pocket_clearance_m, 'lip_depth_m': lip_depth_m,
+                    'pocket_depth_m': pocket_depth_m}
+        for option, value in positive.items():
+            if value <= 0:
+                raise ValueError(f'{option}={value} must be > 0')
+        for option, value in {'offset_range_m': offset_range_m,
+                              'rotation_range_rad': rotation_range_rad,
+                              'lip_chamfer_m': lip_chamfer_m}.items():
+            if value < 0:
+                raise ValueError(f'{option}={value} must be >= 0')
+        self.piece_inradius_m = piece_inradius_m
+        self.piece_circumradius_m = piece_inradius_m / math.cos(HALF_SECTOR_RAD)
+        self.lip_radius_m = self.piece_circumradius_m + lip_clearance_m / 2.0
+        self.pocket_inradius_m = piece_inradius_m + pocket_clearance_m / 2.0
+        if self.pocket_inradius_m >= self.lip_radius_m:
+            raise ValueError(f'pocket_clearance_m={pocket_clearance_m} leaves no ledge: the '
+                             f'pocket inradius {self.pocket_inradius_m:.5f} m must be below '
+                             f'the lip radius {self.lip_radius_m:.5f} m')
+        if insertion_depth_m <= 0 or insertion_depth_m >= pocket_depth_m:
+            raise ValueError(f'insertion_depth_m={insertion_depth_m}; allowed (0, '
+                             f'pocket_depth_m={pocket_depth_m})')
+        self.piece_length_m = piece_length_m
+        self.lip_depth_m = lip_depth_m
+        self.lip_chamfer_m = lip_chamfer_m
+        self.pocket_depth_m = pocket_depth_m
+        self.fixture_position = np.asarray(fixture_position, dtype=float)
+        self.approach_gap_m = approach_gap_m
+        self.offset_range_m = offset_range_m
+        self.rotation_range_rad = rotation_range_rad
+        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
+        self.nominal_rotation_rad = float(nominal_rotation_rad)
+        self.insertion_depth_m = insertion_depth_m
+        self.contact_stiffness_n_m = contact_stiffness_n_m
+        self.friction = friction
+
+    @property
+    def rotation_tolerance_rad(self):
+        """Largest rotation error (rad) at which the centred piece still enters the pocket."""
+        # A vertex at angle e from the pocket's vertex is n = R cos(36 deg - e) from the
+        # nearest pocket side; it fits while n <= pocket inradius.
+        return HALF_SECTOR_RAD - math.acos(self.pocket_inradius_m / self.piece_circumradius_m)
+
+    @property
+    def ledge_z(self):
+        """World height of the lip's floor, the pocket's mouth."""
+        return self.fixture_position[2] + self.pocket_depth_m
+
+    @property
+    def top_z(self):
+        """World height of the housing's top face."""
+        return self.ledge_z + self.lip_depth_m
+
+    def tool_substitutions(self):
+        """Return the piece's box sizes and sector centres for the tool fragment."""
+        values = {'PIECE_INRADIUS': self.piece_inradius_m,
+                  'PIECE_EDGE': 2.0 * self.piece_inradius_m * math.tan(HALF_SECTOR_RAD),
+                  'PIECE_LENGTH': self.piece_length_m, 'PIECE_MID': self.piece_length_m / 2}
+        for k in range(SIDES):
+            normal_rad = HALF_SECTOR_RAD + k * SECTOR_RAD
+            values[f'PIECE_SECTOR_{k}_X'] = self.piece_inradius_m / 2 * math.cos(normal_rad)
+            values[f'PIECE_SECTOR_{k}_Y'] = self.piece_inradius_m / 2 * math.sin(normal_rad)
+        return values
+
+    def contact_links(self):
+        """Only the piece touches the housing."""
+        return ['piece']
+
+    def _vertex_angle_rad(self, rotation):
+        """Return the world angle of the piece's vertex 0 (tool +x) for a TCP rotation."""
+        vertex = rotation @ np.array([1.0, 0.0, 0.0])
+        return math.atan2(vertex[1], vertex[0])
+
+    def build(self, client, robot):
+        """Create the housing (pocket, ledge, chamfered lip, floor) and soft piece contact."""
+        pocket_vertex_rad = self._vertex_angle_rad(self.home_pose()[:3, :3])
+        wall_m = 0.008
+        lip_sides = 16
+        boxes = polygon_hole_boxes(SIDES, self.pocket_inradius_m,
+                                   pocket_vertex_rad + HALF_SECTOR_RAD, 0.0,
+                                   self.pocket_depth_m, wall_m + self.lip_radius_m
+                                   - self.pocket_inradius_m)
+        boxes += polygon_hole_boxes(lip_sides, self.lip_radius_m, 0.0, self.pocket_depth_m,
+                                    self.top_z - self.fixture_position[2], wall_m,
+                                    self.lip_chamfer_m)
+        housing = static_boxes(client, self.fixture_position, boxes, (0.55, 0.6, 0.65, 1.0))
+        floor_half_m = self.lip_radius_m + wall_m
+        floor = pybullet.createCollisionShape(pybullet.GEOM_BOX,
+                                              halfExtents=[floor_half_m, floor_half_m, 0.005],
+                                              physicsClientId=client)
+        floor_visual = pybullet.createVisualShape(
+            pybullet.GEOM_BOX, halfExtents=[floor_half_m, floor_half_m, 0.005],
+            rgbaColor=(0.12, 0.12, 0.14, 1.0), physicsClientId=client)
+        self.bodies = housing + [pybullet.createMultiBody(
+            0.0, floor, floor_visual, basePosition=self.fixture_position - [0, 0, 0.005],
+            physicsClientId=client)]
+        damping = 2.0 * np.sqrt(self.contact_stiffness_n_m * 0.2)
+        pybullet.changeDynamics(robot.body, robot.link('piece'),
+                                contactStiffness=self.contact_stiffness_n_m,
+                                contactDamping=damping, lateralFriction=self.friction,
+                                physicsClientId=client)
+        for body in self.bodies:
+            pybullet.changeDynamics(body, -1, lateralFriction=1.0, physicsClientId=client)
+
+    def home_pose(self):
+        """Piece end face ``approach_gap_m`` above the lip's centre, rotation matching."""
+        return tool_down_pose([*self.fixture_position[:2], self.top_z + self.approach_gap_m])
+
+    def start_pose(self, rng):
+        """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
+        pose = self.home_pose()
+        offset = self.nominal_offset_xy_m + rng.uniform(-self.offset_range_m,
+                                                        self.offset_range_m, size=2)
+        rotation_rad = self.nominal_rotation_rad + rng.uniform(-self.rotation_range_rad,
+                                                               self.rotation_range_rad)
+        pose[:2, 3] += offset
+        pose[:3, :3] = _rotation_z(rotation_rad) @ pose[:3, :3]
+        return pose
+
+    def rotation_error_rad(self, robot):
+        """Return the piece's rotation from the pocket's, wrapped to +-36 degrees."""
+        _, quaternion = robot.tcp_pose()
+        rotation = np.array(pybullet.getMatrixFromQuaternion(quaternion)).reshape(3, 3)
+        error = (self._vertex_angle_rad(rotation)
+                 - self._vertex_angle_rad(self.home_pose()[:3, :3]))
+        return (error + HALF_SECTOR_RAD) % SECTOR_RAD - HALF_SECTOR_RAD
+
+    def is_assembled(self, client, robot):
+        """Piece end face at least the insertion depth below the ledge, i.e. in the pocket."""
+        tip, _ = robot.tcp_pose()
+        depth_m = self.ledge_z - tip[2]
+        lateral_m = np.linalg.norm(tip[:2] - self.fixture_position[:2])
+        error_deg = math.degrees(self.rotation_error_rad(robot))
+        return depth_m >= self.insertion_depth_m, (
+            f'piece {depth_m * 1e3:.2f} mm into the pocket, {lateral_m * 1e3:.2f} mm off its '
+            f'axis, rotation {error_deg:+.1f} deg off the pocket')
+
+
+def pentagon_reference_genes(rotation_offset_rad=0.0):
+    """
+    Return a hand-written 3-stage sequence for the puzzle (the grandparent), 60 floats.
+
+    Stage 0, linear move: 0.5 mm toward the housing while rotating by
+    ``rotation_offset_rad`` (the learned start correction; none by default). Stage 1,
+    spiral at 5 N into the lip (3 mm: the remaining 0.5 mm gap plus 2.5 mm down the 3 mm
+    lip). Stage 2, radial search at 5 N, +-0.3 rad at 1 rad/s, 3 sweeps, no hopping,
+    until 1.5 mm further (1 mm into the pocket).
+    """
+    return np.concatenate([
+        stage_genes(Primitive.LINEAR_MOVE, stop_force_n=2.0, timeout_s=2.0,
+                    force_limit_n=30.0, torque_limit_nm=3.0, direction_z=1.0,
+                    distance_m=0.0005, speed_m_s=0.01, rotation_rad=rotation_offset_rad),
+        stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=10.0,
+                    force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.003,
+                    radius_m=0.004, speed_m_s=0.02, turns=4.0),
+        stage_genes(Primitive.RADIAL_SEARCH, force_n=5.0, timeout_s=10.0,
+                    force_limit_n=60.0, torque_limit_nm=5.0, depth_m=0.0015,
+                    range_rad=0.6, speed_rad_s=1.0, hop_amplitude_m=0.0,
+                    hop_frequency_hz=0.0, sweeps=3.0),
+    ])
