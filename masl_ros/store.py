@@ -191,6 +191,13 @@ class TrialStore:
                                    (run_id,)).fetchone()
         return None if row is None else json.loads(row[0])
 
+    def run_task(self, run_id: str):
+        """Return the task ``run_id`` was stored with, or None for an unknown run."""
+        with self._lock:
+            row = self._db.execute('SELECT task FROM runs WHERE run_id = ?',
+                                   (run_id,)).fetchone()
+        return None if row is None else row[0]
+
     def save_plan(self, run_id: str, trials) -> None:
         """Commit a generation's trials (``ClanGA.plan``) before any is dispatched."""
         rows = [(run_id, t.trial_id, t.generation, t.clan, t.member, t.role, t.origin, t.note,

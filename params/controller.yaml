@@ -4,7 +4,7 @@
   ros__parameters:
     cell_id: ''
     task: valve_body
-    offset_range_m: 0.003
-    clearance_m: 0.001
+    # valve body: lateral start offsets uniform in +-3 mm on x and y, 1 mm diametral clearance
+    task_options: '{offset_range_m: 0.003, clearance_m: 0.001}'
     wrench_rate_hz: 0.0
     max_queued_attempts: 1000

@@ -9,6 +9,7 @@ from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.nodes.controller import Controller, RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
@@ -105,3 +106,16 @@ def test_cells_in_separate_processes_answer_on_topic_and_service(processes, in_p
     answer = call(client, RunAttempt.Request(sequence=sequence(genes=[0.0] * 20)))
     assert answer.result.cell_id == 'cell_1'
     assert answer.result.outcome == TrialResult.INVALID_PARAMETERS
+
+
+def test_a_cell_set_up_for_the_pentagon_puzzle_runs_its_three_stages(in_process):
+    in_process.add(Controller, namespace='cell_4', parameters={
+        'task': 'pentagon_puzzle', 'task_options': '{rotation_range_rad: 0.2}'})
+    probe = in_process.plain_node('probe')
+    client = probe.create_client(RunAttempt, '/cell_4/run_attempt')
+    genes = pentagon_reference_genes().tolist()
+    result = call(client, RunAttempt.Request(sequence=sequence(
+        genes=genes, stage_count=3, task='pentagon_puzzle', seed=1))).result
+    assert result.task == 'pentagon_puzzle'
+    assert result.outcome == TrialResult.SUCCESS, result.detail
+    assert result.stages_completed == 3

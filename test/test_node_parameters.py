@@ -4,6 +4,7 @@ import glob
 import os
 
 import pytest
+import yaml
 
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.ga_driver import GaDriver
@@ -35,12 +36,13 @@ def build(node_class, ros_domain, tmp_path, params_file=None, **overrides):
 def test_every_study_file_is_accepted_by_the_driver_and_the_model(
         node_class, study, ros_domain, tmp_path):
     node = build(node_class, ros_domain, tmp_path, study)
-    assert node.config['task'] == 'valve_body'
+    with open(study) as stream:
+        assert node.config['task'] == yaml.safe_load(stream)['/**']['ros__parameters']['task']
 
 
 def test_the_controller_file_is_accepted(ros_domain, tmp_path):
     node = build(Controller, ros_domain, tmp_path, os.path.join(PARAMS, 'controller.yaml'))
-    assert node.config['offset_range_m'] == 0.003
+    assert node._cell.task.offset_range_m == 0.003
 
 
 def broken_file(tmp_path, node_name, text):
@@ -52,9 +54,13 @@ def broken_file(tmp_path, node_name, text):
 
 @pytest.mark.parametrize('node_class, node_name, text, named', [
     (Controller, 'controller', 'offset_rang_m: 0.002', 'offset_rang_m: unknown parameter'),
-    (Controller, 'controller', 'offset_range_m: 0.5', 'offset_range_m'),
+    (Controller, 'controller', 'wrench_rate_hz: 5000.0', 'wrench_rate_hz'),
+    (Controller, 'controller', 'task_options: "{clearence_m: 0.001}"',
+     "task 'valve_body' has no option(s) clearence_m; its options: plug_diameter_m"),
+    (Controller, 'controller', 'task_options: "[0.001]"', 'is not a mapping'),
     (Controller, 'controller', 'wrench_rate_hz: fast', 'wrench_rate_hz: wrong type'),
-    (Controller, 'controller', 'task: sun_gear', "'sun_gear' is not one of valve_body"),
+    (Controller, 'controller', 'task: sun_gear',
+     "'sun_gear' is not one of pentagon_puzzle, valve_body"),
     (Model, 'model', 'solver: newton', "'newton' is not one of lbfgs"),
     (Model, 'model', 'beta: 1.5', 'beta'),
     (GaDriver, 'ga_driver', 'n_clans: 0', 'n_clans'),
@@ -89,7 +95,7 @@ def test_a_mutable_mask_of_the_wrong_length_is_named(ros_domain, tmp_path):
 
 
 def test_the_installed_executable_exits_2_and_says_why(ros_domain, tmp_path):
-    path = broken_file(tmp_path, 'controller', 'clearance_m: -1.0')
+    path = broken_file(tmp_path, 'controller', 'task_options: "{clearance_m: -1.0}"')
     graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
     process = graph.start('bad_cell', 'controller', params_file=path)
     assert process.wait(timeout=60) == 2

@@ -180,3 +180,9 @@ def test_a_dataset_row_reads_back_as_the_attempt_result_it_stored(tmp_path):
         store.record(Attempt('r', trial, 0, 5), result, 0.0)
         row = store.dataset(task='valve_body').result(0)
     assert (row.outcome, row.time_s, row.mean_force_n) == (Outcome.FORCE_LIMIT, 1.5, 7.25)
+
+
+def test_the_task_of_a_run_is_kept_with_it(tmp_path):
+    with TrialStore(tmp_path / 'trials.db') as store:
+        store.open_run('r', {'k': 1}, task='pentagon_puzzle')
+        assert (store.run_task('r'), store.run_task('other')) == ('pentagon_puzzle', None)

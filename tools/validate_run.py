@@ -93,7 +93,7 @@ def main(argv=None) -> int:
     parser.add_argument('run_ids', nargs='+', metavar='run_id', help='run(s) to validate')
     parser.add_argument('--seeds', type=int, default=40, help='held-out seeds (default 40)')
     parser.add_argument('--root', type=int, default=0, help='held-out bank (default 0)')
-    parser.add_argument('--task', default='valve_body', help='cell task (default valve_body)')
+    parser.add_argument('--task', help='cell task (default: the task the runs were stored with)')
     parser.add_argument('--json', help='also write the numbers to this file')
     args = parser.parse_args(argv)
     with TrialStore(args.store) as store:
@@ -101,8 +101,12 @@ def main(argv=None) -> int:
             runs = [(run_id, run_sequences(store, run_id)) for run_id in args.run_ids]
         except ValueError as error:
             parser.error(str(error))
+        tasks = {args.task or store.run_task(run_id) or 'valve_body' for run_id in args.run_ids}
+    if len(tasks) > 1:
+        parser.error(f'the runs were stored for different tasks {sorted(tasks)}; validate '
+                     f'one task at a time')
     seeds = held_out_seeds(args.seeds, args.root)
-    cell = Cell(args.task)
+    cell = Cell(tasks.pop())
     try:
         validated = [validate(cell, sequences.genes, seeds, sequences.config.scoring)
                      for _, sequences in runs]

@@ -13,7 +13,7 @@ from sensor_msgs.msg import JointState
 
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
-from masl_ros.nodes.convert import genes_of, request_problem, result_msg
+from masl_ros.nodes.convert import genes_of, request_problem, result_msg, task_options
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
 from masl_ros.sim.cell import Cell
@@ -27,11 +27,9 @@ PARAMETERS = (
     ParamSpec('cell_id', '', 'Name reported with results of requests that name no cell; '
               'empty: the node namespace.'),
     ParamSpec('task', 'valve_body', 'The task this cell is set up for.', choices=task_names()),
-    ParamSpec('offset_range_m', 0.003,
-              'Start uncertainty: lateral x and y offsets drawn uniformly in +-this, m.',
-              minimum=0.0, maximum=0.02),
-    ParamSpec('clearance_m', 0.001, 'Diametral clearance between part and hole, m.',
-              minimum=1e-5, maximum=0.01),
+    ParamSpec('task_options', '',
+              'Options of the task as a YAML mapping, e.g. "{offset_range_m: 0.003, '
+              'clearance_m: 0.001}" (docs/genes.md, Tasks); empty: the task defaults.'),
     ParamSpec('wrench_rate_hz', 0.0,
               'Rate of the wrist wrench and joint state streams in simulated time, Hz; 0 = off.',
               minimum=0.0, maximum=1000.0),
@@ -49,8 +47,7 @@ class Controller(Node):
         self.cell_id = self.config['cell_id'] or self.get_namespace().strip('/') or 'cell'
         try:
             self._cell = Cell(task=self.config['task'],
-                              offset_range_m=self.config['offset_range_m'],
-                              clearance_m=self.config['clearance_m'])
+                              **task_options(self.config['task_options']))
         except ValueError as error:
             raise ParameterError(f'cannot build the {self.config["task"]} cell: {error}') \
                 from error

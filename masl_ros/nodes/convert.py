@@ -1,6 +1,7 @@
 """Translate between masl_interfaces messages and the core's plain Python types."""
 
 import numpy as np
+import yaml
 
 from masl_interfaces.msg import ClanSummary, GenerationSummary, GeneSequence, TrialResult
 from masl_ros.trial import AttemptResult, Outcome
@@ -95,3 +96,14 @@ def quality_response(quality, response):
         setattr(response, name, getattr(quality, name))
     response.mutable_axes = list(quality.mutable_axes)
     return response
+
+
+def task_options(text: str) -> dict:
+    """Parse the controller's ``task_options`` parameter (a YAML mapping) into keyword options."""
+    try:
+        options = yaml.safe_load(text) if text.strip() else {}
+    except yaml.YAMLError as error:
+        raise ValueError(f'task_options {text!r} is not YAML: {error}') from error
+    if not isinstance(options, dict):
+        raise ValueError(f'task_options {text!r} is not a mapping like "{{name: value}}"')
+    return options

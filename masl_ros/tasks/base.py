@@ -1,6 +1,7 @@
 """The task plug-in interface of the cell, and the registry of tasks by name."""
 
 import abc
+import inspect
 
 import numpy as np
 
@@ -19,9 +20,14 @@ def task_names():
 
 
 def get_task(name, **options):
-    """Return a new task ``name`` built with ``options``; unknown name -> ValueError."""
+    """Return a new task ``name`` built with ``options``; unknown name or option -> ValueError."""
     if name not in _REGISTRY:
         raise ValueError(f'unknown task {name!r}; known tasks: {", ".join(task_names())}')
+    accepted = list(inspect.signature(_REGISTRY[name]).parameters)
+    unknown = sorted(set(options) - set(accepted))
+    if unknown:
+        raise ValueError(f'task {name!r} has no option(s) {", ".join(unknown)}; '
+                         f'its options: {", ".join(accepted)}')
     return _REGISTRY[name](**options)
 
 
