@@ -8,20 +8,23 @@ arms use the parameter files ``valve_body_reduced`` / ``_assisted`` / ``_quality
 (identical budgets) and the same seeds (driver parameter ``seed``). The model runs in every
 arm (in the unassisted arm it only watches), so its quality is known for all three.
 
+Assisted arms ask the model with the driver's committed attempt count (``run_id``,
+``min_attempts``), so generation g is ranked on exactly generations 0..g-1 and a run is
+reproducible; the final GetQuality is asked the same way (all 1056 attempts).
+
 Per run, ``<out>/<arm>_seed<S>.json`` holds the learning curve (expected time of the best
 clan per generation), every clan's summary and selection note, the model's GetQuality
 answer at the end and the last /diagnostics values; ``<out>/<arm>_seed<S>.csv`` holds every
-attempt. Then every run's final best genes are re-run on ``--fresh`` unseen start offsets
-(seeds 50000 on, the same for every run, in-process ``Cell``), and the model's training
-data at each planning step is read from the logs. ``--report`` skips the runs and
-(re)computes the re-evaluation, ``<out>/summary.json`` and the PNG from the run files.
+attempt. Then every run's final parents (the GA's best clan's is its final best genes) and
+the grandparent are validated on the held-out bank ``held_out_seeds(--held-out, --root)``
+(``masl_ros.validation``, one in-process ``Cell``). ``--report`` skips the runs and
+(re)computes the validation, ``<out>/summary.json`` and the PNG from the run files.
 """
 
 import argparse
 import csv
 import json
 import os
-import re
 import sqlite3
 import sys
 import time
@@ -38,13 +41,13 @@ from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, 
 from masl_ros.plots import best_clan_time_s, plot_learning_curves
 from masl_ros.runner import resume_ga
 from masl_ros.store import TrialStore
+from masl_ros.validation import held_out_seeds, paired_difference, run_sequences, validate
 
 ARMS = {'unassisted': 'valve_body_reduced', 'model_ranked': 'valve_body_assisted',
         'quality_gated': 'valve_body_quality_gated'}
 QUALITY_FIELDS = ('n_samples', 'n_sequences', 'fit_error', 'natural_variance', 'fitness',
                   'potential_improvement', 'horizontal_score', 'smoothness_error',
                   'frequency_score', 'quality', 'sampling', 'message')
-FRESH_SEED0 = 50000  # unseen start offsets for re-evaluating the final genes (as docs/results.md)
 ATTEMPT_COLUMNS = ('trial_id', 'repeat', 'generation', 'clan', 'member', 'role', 'origin',
                    'seed', 'cell_id', 'outcome_name', 'time_s', 'mean_force_n', 'score')
 
@@ -73,13 +76,21 @@ def run_arm(arm: str, seed: int, out: str, work_dir: str, n_cells: int, override
         probe.create_subscription(DiagnosticArray, '/diagnostics',
                                   lambda msg: diagnostics.update(_values(msg)), 10)
         wait_until(lambda: len(_controllers(probe)) == n_cells, 60.0, f'{n_cells} controllers')
+        # The model learns only from /trial_results: a result published before it has
+        # discovered the cells is lost to it, and an assisted driver then falls back to
+        # random children for the whole run (seen once under load). Start the driver only
+        # once the model is subscribed and serving.
+        wait_until(lambda: _model_ready(probe), 60.0, 'the model subscribed and serving')
+        time.sleep(2.0)  # discovery between the model and each cell, not observable here
         driver = graph.start('ga_driver', 'ga_driver', params_file=params)
         wait_until(lambda: driver.poll() is not None, 4 * 3600.0, f'{name} to finish')
         if driver.returncode != 0:
             raise RuntimeError(f'ga_driver of {name} exited with {driver.returncode}; see '
                                f'{graph.log_path("ga_driver")}')
         wall_s = time.monotonic() - started
-        quality = _quality(probe)
+        with TrialStore(store_path) as store:
+            committed = store.count(run_id)
+        quality = _quality(probe, run_id, committed)
         model_state = dict(diagnostics)
     record = _record_of_store(store_path, run_id)
     record.update(arm=arm, seed=seed, params=ARMS[arm], overrides=overrides, wall_s=wall_s,
@@ -94,8 +105,8 @@ def _run_params(study: str, path: str, driver_overrides: dict) -> str:
     """
     Write the study file with this run's driver values in its ``ga_driver:`` section.
 
-    Not ``-p`` overrides: rcl lets a file's node-named section win over ``-p key:=value``
-    (which is a ``/**`` value), so ``-p seed:=S`` would be ignored for keys in that section.
+    A copy rather than ``-p`` overrides (which work since the shared section is listed
+    last): the run's exact parameters stay next to its logs.
     """
     params = _study_params(study)
     params['ga_driver']['ros__parameters'].update(driver_overrides)
@@ -115,15 +126,23 @@ def _controllers(node) -> list:
     return [ns for name, ns in node.get_node_names_and_namespaces() if name == 'controller']
 
 
+def _model_ready(node) -> bool:
+    subscribed = any(info.node_name == 'model'
+                     for info in node.get_subscriptions_info_by_topic('/trial_results'))
+    services = dict(node.get_service_names_and_types())
+    return subscribed and '/model/predict' in services and '/model/get_quality' in services
+
+
 def _values(msg: DiagnosticArray) -> dict:
     return {kv.key: kv.value for status in msg.status for kv in status.values}
 
 
-def _quality(probe) -> dict:
+def _quality(probe, run_id: str, committed: int) -> dict:
+    """Ask the model's quality on exactly the run's ``committed`` attempts (reproducible)."""
     client = probe.create_client(GetQuality, '/model/get_quality')
     if not client.wait_for_service(timeout_sec=10.0):
         return {'success': False, 'message': 'the model node did not answer'}
-    future = client.call_async(GetQuality.Request())
+    future = client.call_async(GetQuality.Request(run_id=run_id, min_attempts=committed))
     wait_until(future.done, 120.0, 'the model quality')
     answer = future.result()
     return {'success': answer.success, 'trained': answer.trained,
@@ -183,68 +202,46 @@ def _write_attempts(store_path: str, run_id: str, path: str) -> None:
         writer.writerows(rows)
 
 
-def fits_at_planning(log_dir: str) -> list:
+def validate_held_out(out: str, work_dir: str, n_seeds: int, root: int) -> None:
     """
-    From a run's logs: for each generation planned, the sequences the model had been fitted on.
+    Validate every run's final parents and the grandparent on the held-out bank ``root``.
 
-    A generation is planned when the previous one completes (the driver's ``generation g/N``
-    line); the model that ranks it is the last fit completed before then (``fitted on``).
+    Each run is replayed read-only from its store in ``work_dir`` (``masl_ros.validation``);
+    the grandparent, the same in every run, is validated once into
+    ``<out>/grandparent_held_out.json``; each run file gets ``held_out`` (every clan's final
+    parent, the GA's best clan, and paired differences to the grandparent).
     """
-    fits, completed = [], []
-    with open(os.path.join(log_dir, 'model.log')) as f:
-        for line in f:
-            found = re.search(r'\[(\d+\.\d+)\] \[model\]: fitted on (\d+) sequences', line)
-            if found:
-                fits.append((float(found[1]), int(found[2])))
-    with open(os.path.join(log_dir, 'ga_driver.log')) as f:
-        for line in f:
-            found = re.search(r'\[(\d+\.\d+)\] \[ga_driver\]: generation (\d+)/', line)
-            if found:
-                completed.append((float(found[1]), int(found[2])))
-    return [{'generation_planned': done, 'fitted_sequences':
-             max([n for t, n in fits if t < at], default=0)} for at, done in completed]
-
-
-def fresh_evaluation(genes, seeds, t_max_s: float = 10.0, cell=None) -> dict:
-    """Run ``genes`` on unseen start offsets ``seeds``; failure counts as ``t_max_s``."""
-    times_s, outcomes = [], []
-    for seed in seeds:
-        result = cell.run_attempt(np.asarray(genes), int(seed))
-        times_s.append(result.time_s if result.succeeded else t_max_s)
-        outcomes.append(result.outcome.name)
-    return {'seeds': [int(s) for s in seeds], 'time_s_mean': float(np.mean(times_s)),
-            'time_s_sem': float(np.std(times_s, ddof=1) / np.sqrt(len(times_s))),
-            'success_rate': float(np.mean([o == 'SUCCESS' for o in outcomes])),
-            'outcomes': outcomes}
-
-
-def reevaluate(out: str, work_dir: str, n_fresh: int) -> None:
-    """Add the model lag and a fresh evaluation of the final best genes to every run file."""
     from masl_ros.sim.cell import Cell
-    seeds = range(FRESH_SEED0, FRESH_SEED0 + n_fresh)
-    cell = Cell('valve_body', offset_range_m=0.003, clearance_m=0.001)  # controller defaults
+    seeds = held_out_seeds(n_seeds, root)
+    bank = {'n_seeds': n_seeds, 'root': root, 'seeds': seeds.tolist()}
+    files = sorted(f for f in os.listdir(out) if f.endswith('.json') and '_seed' in f)
+    cell = Cell('valve_body')  # the controller's defaults, as tools/validate_run.py
     try:
-        for file in sorted(os.listdir(out)):
-            if not (file.endswith('.json') and '_seed' in file):
-                continue
+        grandparent = None
+        for file in files:
             path = os.path.join(out, file)
             with open(path) as f:
                 record = json.load(f)
-            logs = os.path.join(work_dir, file[:-len('.json')])
-            if 'fits_at_planning' not in record and os.path.isdir(logs):
-                record['fits_at_planning'] = fits_at_planning(logs)
-            if record.get('fresh_evaluation', {}).get('seeds') != list(seeds):
-                record['fresh_evaluation'] = fresh_evaluation(record['best_genes'], seeds,
-                                                              cell=cell)
+            with TrialStore(os.path.join(work_dir, file[:-len('.json')], 'trials.db')) as store:
+                sequences = run_sequences(store, record['run_id'])
+            if not np.array_equal(sequences.genes[1 + sequences.best_clan], record['best_genes']):
+                raise RuntimeError(f'{file}: the replayed best clan parent is not best_genes')
+            if grandparent is None:
+                grandparent = validate(cell, sequences.genes[:1], seeds,
+                                       sequences.config.scoring)[0]
+            parents = validate(cell, sequences.genes[1:], seeds, sequences.config.scoring)
+            record['held_out'] = dict(
+                bank, best_clan=sequences.best_clan,
+                parents=[dict(v.to_dict(), ga_time_s=t, minus_grandparent_s=list(
+                    paired_difference(v, grandparent)))
+                    for v, t in zip(parents, sequences.ga_time_s[1:])])
             with open(path, 'w') as f:
                 json.dump(record, f, indent=1)
-            print(f'{file}: fresh {record["fresh_evaluation"]["time_s_mean"]:.2f} s', flush=True)
-        path = os.path.join(out, 'grandparent_fresh.json')
-        grandparent = _study_params(ARMS['unassisted'])['ga_driver']['ros__parameters'][
-            'grandparent']
-        with open(path, 'w') as f:
-            json.dump({'genes': grandparent,
-                       **fresh_evaluation(grandparent, seeds, cell=cell)}, f, indent=1)
+            best = parents[sequences.best_clan]
+            print(f'{file}: held-out {best.expected_time_s:.2f} s, '
+                  f'{best.success_rate:.0%} success', flush=True)
+        with open(os.path.join(out, 'grandparent_held_out.json'), 'w') as f:
+            json.dump(dict(bank, **grandparent.to_dict()), f, indent=1)
     finally:
         cell.close()
 
@@ -253,6 +250,15 @@ def attempts_to_reach(curve_s, target_s: float, per_generation: int):
     """Return the attempts spent when the best clan first reaches ``target_s``, or None."""
     reached = np.flatnonzero(np.asarray(curve_s) <= target_s + 1e-12)
     return int((reached[0] + 1) * per_generation) if len(reached) else None
+
+
+def _held_out_best(record: dict) -> dict:
+    """Return the held-out numbers of the run's final best genes (the GA's best clan)."""
+    if 'held_out' not in record:
+        return {}
+    best = record['held_out']['parents'][record['held_out']['best_clan']]
+    return {k: best[k] for k in ('expected_time_s', 'time_se_s', 'success_rate',
+                                 'minus_grandparent_s', 'mean_force_n', 'outcome_counts')}
 
 
 def report(out: str, png: str) -> dict:
@@ -290,12 +296,9 @@ def report(out: str, png: str) -> dict:
                               for k in ('fitness', 'horizontal_score', 'frequency_score',
                                         'quality', 'n_sequences')},
             'wall_s': [runs[s]['wall_s'] for s in seeds],
-            'fresh_time_s': [runs[s].get('fresh_evaluation', {}).get('time_s_mean')
-                             for s in seeds],
-            'fresh_success': [runs[s].get('fresh_evaluation', {}).get('success_rate')
-                              for s in seeds],
-            'fitted_sequences_at_planning': [
-                [p['fitted_sequences'] for p in runs[s].get('fits_at_planning', [])]
+            'held_out_best': [_held_out_best(runs[s]) for s in seeds],
+            'held_out_parents_time_s': [
+                [p['expected_time_s'] for p in runs[s].get('held_out', {}).get('parents', [])]
                 for s in seeds],
             'model_children_per_generation': [
                 [runs[s]['children_by_origin'].get(str(g), {}).get('model', 0)
@@ -323,8 +326,9 @@ def main(argv=None) -> int:
     parser.add_argument('--work', default='/tmp/study_assist_work',
                         help='stores and process logs of every run (not committed)')
     parser.add_argument('--report', action='store_true', help='only summarise existing runs')
-    parser.add_argument('--fresh', type=int, default=40,
-                        help='re-run each final best gene sequence on this many unseen seeds')
+    parser.add_argument('--held-out', type=int, default=40,
+                        help='validate the final parents on this many held-out seeds (0: no)')
+    parser.add_argument('--root', type=int, default=0, help='held-out bank (default 0)')
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     overrides = {'n_generations': args.generations} if args.generations else {}
@@ -344,8 +348,8 @@ def main(argv=None) -> int:
                       f'Phi={q.get("frequency_score", float("nan")):.3f} '
                       f'Q={q.get("quality", float("nan")):.3f} '
                       f'on {q.get("n_sequences")} sequences', flush=True)
-    if args.fresh:
-        reevaluate(args.out, args.work, args.fresh)
+    if args.held_out:
+        validate_held_out(args.out, args.work, args.held_out, args.root)
     print(json.dumps(report(args.out, args.png), indent=1))
     return 0
 
