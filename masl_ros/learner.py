@@ -79,6 +79,10 @@ class Learner:
         """Count the distinct gene sequences logged so far."""
         return len(self._sequences)
 
+    def attempts_of(self, run_id: str) -> int:
+        """Count the attempts of ``run_id`` logged so far."""
+        return self._run_attempts[run_id]
+
     def add(self, key, genes, result: AttemptResult, generation: int = -1) -> bool:
         """Log one attempt; False for one already logged; ValueError for unusable genes."""
         if np.ndim(genes) != 1:

@@ -8,10 +8,13 @@ import pytest
 from graph_helpers import call, wait_for_subscriber
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
+from masl_ros.ga import Attempt, Trial
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.graph import wait_until
 from masl_ros.nodes.model import Model
+from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.trial import AttemptResult, Outcome
 
 pytestmark = pytest.mark.graph
 
@@ -125,3 +128,24 @@ def test_predict_works_across_processes(processes, in_process):
     assert answer.success and answer.trained, answer.message
     assert len(answer.scores) == 5
     assert all(math.isfinite(score) for score in answer.scores)
+
+
+def test_attempts_missed_on_the_topic_are_read_from_the_store_when_a_request_names_them(
+        in_process, tmp_path):
+    store_path = str(tmp_path / 'trials.db')
+    in_process.add(Model, parameters={'min_sequences': MIN_SEQUENCES, 'store_path': store_path,
+                                      'sync_timeout_s': 1.0})
+    predict, _ = model_clients(in_process.plain_node('probe'))
+    rng = np.random.default_rng(5)
+    with TrialStore(store_path) as store:  # committed by a driver, never published
+        store.open_run('missed', {'k': 1}, task='valve_body')
+        for member, genes in enumerate(valve_body_genes(rng, MIN_SEQUENCES)):
+            trial = Trial(f'g0-c0-m{member}', 0, 0, member, genes)
+            for repeat in range(REPEATS):
+                store.record(Attempt('missed', trial, repeat, 0), AttemptResult(
+                    Outcome.SUCCESS, float(rng.uniform(1.0, 8.0)), 5.0), 0.5)
+    request = predict_request(valve_body_genes(rng, 3))
+    request.run_id, request.min_attempts = 'missed', MIN_SEQUENCES * REPEATS
+    answer = call(predict, request)
+    assert answer.success, answer.message
+    assert answer.n_sequences == MIN_SEQUENCES and len(answer.scores) == 3

@@ -24,7 +24,8 @@ _STUDY = valve_body_ga_parameters()
 
 PARAMETERS = (
     ParamSpec('task', 'valve_body', 'Learn only results of this task.'),
-    ParamSpec('store_path', '', 'Trial store to learn from at start ("" = none).'),
+    ParamSpec('store_path', '', 'Trial store to learn from at start, and to catch up from '
+              'when a request names attempts not heard on the topic ("" = none).'),
     ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower gene bounds; inputs map to [-1, 1].'),
     ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper gene bounds; inputs map to [-1, 1].'),
     ParamSpec('mutable', _STUDY['mutable'].tolist(), 'Gene elements the quality surface spans.'),
@@ -83,14 +84,22 @@ class Model(Node):
                                 max_epochs=p['max_epochs'], solver=p['solver'],
                                 random_state=p['seed'])
 
-    def _learn_store(self, path: str) -> None:
+    def _learn_store(self, path: str, run_id: str = None) -> None:
         with TrialStore(path) as store:
-            logged = store.dataset(task=self.config['task'] or None)
+            logged = store.dataset(run_id=run_id, task=self.config['task'] or None)
+        before = self.learner.n_attempts
         for i in range(len(logged.score)):
             key = AttemptKey(logged.run_id[i], logged.trial_id[i], int(logged.repeat[i]))
             self._add(key, logged.genes[i], logged.result(i))
-        self.get_logger().info(f'learned {self.learner.n_attempts} attempts '
-                               f'({self.learner.n_sequences} sequences) from {path}')
+        self.get_logger().info(f'learned {self.learner.n_attempts - before} attempts from '
+                               f'{path}: {self.learner.n_attempts} attempts on '
+                               f'{self.learner.n_sequences} sequences in all')
+
+    def _catch_up(self, request) -> None:
+        """Read the run's attempts this node missed on the topic from the store, if it has one."""
+        if (self.config['store_path'] and request.min_attempts
+                and self.learner.attempts_of(request.run_id) < request.min_attempts):
+            self._learn_store(self.config['store_path'], request.run_id)
 
     def _on_result(self, msg: TrialResult) -> None:
         if self.config['task'] and msg.task != self.config['task']:
@@ -143,6 +152,7 @@ class Model(Node):
                                 f'gene_length {n}')
             return response
         try:
+            self._catch_up(request)
             response.scores = self.learner.predict(
                 np.asarray(request.genes).reshape(-1, n), request.run_id,
                 request.min_attempts, self.config['sync_timeout_s']).tolist()
@@ -157,6 +167,7 @@ class Model(Node):
     def _on_quality(self, request, response):
         response.trained = self.learner.fit is not None
         try:
+            self._catch_up(request)
             quality = self.learner.quality(
                 np.asarray(request.reference_genes),
                 request.grid_step or self.config['grid_step'],
