@@ -4,6 +4,7 @@ import abc
 import inspect
 
 import numpy as np
+import pybullet
 
 _REGISTRY = {}
 
@@ -29,6 +30,20 @@ def get_task(name, **options):
         raise ValueError(f'task {name!r} has no option(s) {", ".join(unknown)}; '
                          f'its options: {", ".join(accepted)}')
     return _REGISTRY[name](**options)
+
+
+def soft_contacts(client, robot, part_link, fixture_bodies, stiffness_n_m, friction):
+    """
+    Give the held part a compliant, critically damped contact and the fixture high friction.
+
+    Damping is critical for an effective mass of 0.2 kg (part plus the arm's share).
+    """
+    damping = 2.0 * np.sqrt(stiffness_n_m * 0.2)
+    pybullet.changeDynamics(robot.body, robot.link(part_link), contactStiffness=stiffness_n_m,
+                            contactDamping=damping, lateralFriction=friction,
+                            physicsClientId=client)
+    for body in fixture_bodies:
+        pybullet.changeDynamics(body, -1, lateralFriction=1.0, physicsClientId=client)
 
 
 def tool_down_pose(position):

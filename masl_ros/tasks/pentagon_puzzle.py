@@ -7,7 +7,7 @@ import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.box_walls import polygon_hole_boxes, static_boxes
-from masl_ros.tasks.base import register_task, Task, tool_down_pose
+from masl_ros.tasks.base import register_task, soft_contacts, Task, tool_down_pose
 
 SIDES = 5
 SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
@@ -142,13 +142,8 @@ class PentagonPuzzle(Task):
         self.bodies = housing + [pybullet.createMultiBody(
             0.0, floor, floor_visual, basePosition=self.fixture_position - [0, 0, 0.005],
             physicsClientId=client)]
-        damping = 2.0 * np.sqrt(self.contact_stiffness_n_m * 0.2)
-        pybullet.changeDynamics(robot.body, robot.link('piece'),
-                                contactStiffness=self.contact_stiffness_n_m,
-                                contactDamping=damping, lateralFriction=self.friction,
-                                physicsClientId=client)
-        for body in self.bodies:
-            pybullet.changeDynamics(body, -1, lateralFriction=1.0, physicsClientId=client)
+        soft_contacts(client, robot, 'piece', self.bodies, self.contact_stiffness_n_m,
+                      self.friction)
 
     def home_pose(self):
         """Piece end face ``approach_gap_m`` above the lip's centre, rotation matching."""

@@ -1,10 +1,9 @@
 """The transmission valve body: a plug into one of three receptor holes by spiral search."""
 
 import numpy as np
-import pybullet
 
 from masl_ros.sim.fixtures import holed_plate
-from masl_ros.tasks.base import register_task, Task, tool_down_pose
+from masl_ros.tasks.base import register_task, soft_contacts, Task, tool_down_pose
 
 
 @register_task
@@ -72,13 +71,8 @@ class ValveBody(Task):
         self.bodies = holed_plate(client, self.body_position, [(x, 0.0) for x in centres],
                                   self.hole_radius_m, self.hole_pitch_m / 2.0,
                                   self.hole_depth_m, self.chamfer_m, self.collision_margin_m)
-        damping = 2.0 * np.sqrt(self.contact_stiffness_n_m * 0.2)
-        pybullet.changeDynamics(robot.body, robot.link('plug'),
-                                contactStiffness=self.contact_stiffness_n_m,
-                                contactDamping=damping, lateralFriction=self.friction,
-                                physicsClientId=client)
-        for body in self.bodies:
-            pybullet.changeDynamics(body, -1, lateralFriction=1.0, physicsClientId=client)
+        soft_contacts(client, robot, 'plug', self.bodies, self.contact_stiffness_n_m,
+                      self.friction)
 
     def home_pose(self):
         """Plug tip ``approach_gap_m`` above the centre of the target hole."""
