@@ -1,6 +1,10 @@
 """
 Study of issue 5: unassisted vs model-ranked vs quality-gated GA on the valve body, over ROS.
 
+``--study <name>`` runs another study file ``params/<name>.yaml`` instead (e.g.
+``pentagon_puzzle_2param``): every arm uses that one file with the driver's ``assist`` set
+to the arm (``unassisted`` = ``none``), and the controllers run the file's ``/**`` task.
+
 Every run is its own graph on its own reserved ROS domain, from the installed executables:
 ``--cells`` controller processes, one model process (``OMP_NUM_THREADS=1``) and one GA
 driver process, with a fresh trial store, so no model learns another run's data. The three
@@ -45,6 +49,7 @@ from masl_ros.validation import held_out_seeds, paired_difference, run_sequences
 
 ARMS = {'unassisted': 'valve_body_reduced', 'model_ranked': 'valve_body_assisted',
         'quality_gated': 'valve_body_quality_gated'}
+ASSIST = {'unassisted': 'none', 'model_ranked': 'model_ranked', 'quality_gated': 'quality_gated'}
 QUALITY_FIELDS = ('n_samples', 'n_sequences', 'fit_error', 'natural_variance', 'fitness',
                   'potential_improvement', 'horizontal_score', 'smoothness_error',
                   'frequency_score', 'quality', 'sampling', 'message')
@@ -52,7 +57,20 @@ ATTEMPT_COLUMNS = ('trial_id', 'repeat', 'generation', 'clan', 'member', 'role',
                    'seed', 'cell_id', 'outcome_name', 'time_s', 'mean_force_n', 'score')
 
 
-def run_arm(arm: str, seed: int, out: str, work_dir: str, n_cells: int, overrides: dict) -> dict:
+def arm_study(arm: str, study: str = '') -> tuple:
+    """
+    Return ``(study file, driver overrides)`` of ``arm``.
+
+    Without ``study`` the valve-body file of the arm (ARMS); with it, that file with
+    ``assist`` set to the arm.
+    """
+    if arm not in ASSIST:
+        raise ValueError(f'unknown arm {arm!r}; allowed: {sorted(ASSIST)}')
+    return (study, {'assist': ASSIST[arm]}) if study else (ARMS[arm], {})
+
+
+def run_arm(arm: str, seed: int, out: str, work_dir: str, n_cells: int, overrides: dict,
+            study: str = '') -> dict:
     """Run one arm with one seed over a fresh process graph; return its record."""
     name = f'{arm}_seed{seed}'
     work = os.path.join(work_dir, name)
@@ -61,15 +79,18 @@ def run_arm(arm: str, seed: int, out: str, work_dir: str, n_cells: int, override
     if os.path.exists(store_path):
         raise FileExistsError(f'{store_path} exists: remove {work} to run {name} again')
     run_id = f'study_assist-{name}'
-    params = _run_params(ARMS[arm], os.path.join(work, 'params.yaml'), {
+    study_file, arm_overrides = arm_study(arm, study)
+    params = _run_params(study_file, os.path.join(work, 'params.yaml'), {
         'seed': seed, 'run_id': run_id, 'store_path': store_path, 'exit_when_done': True,
-        **overrides})
+        **arm_overrides, **overrides})
+    task = _study_params(study_file)['/**']['ros__parameters'].get('task', 'valve_body')
     started = time.monotonic()
     with reserved_domain() as domain_id, ProcessGraph(domain_id, log_dir=work) as graph, \
             InProcessGraph(domain_id) as probe_graph:
         graph.env['OMP_NUM_THREADS'] = '1'
         for i in range(1, n_cells + 1):
-            graph.start(f'cell_{i}', 'controller', namespace=f'/cell_{i}')
+            graph.start(f'cell_{i}', 'controller', namespace=f'/cell_{i}',
+                        parameters={'task': task})
         graph.start('model', 'model', params_file=params)
         probe = probe_graph.plain_node('study_assist')
         diagnostics = {}
@@ -93,7 +114,8 @@ def run_arm(arm: str, seed: int, out: str, work_dir: str, n_cells: int, override
         quality = _quality(probe, run_id, committed)
         model_state = dict(diagnostics)
     record = _record_of_store(store_path, run_id)
-    record.update(arm=arm, seed=seed, params=ARMS[arm], overrides=overrides, wall_s=wall_s,
+    record.update(arm=arm, seed=seed, params=study_file, overrides={**arm_overrides, **overrides},
+                  task=task, wall_s=wall_s,
                   n_cells=n_cells, final_quality=quality, model_diagnostics=model_state)
     _write_attempts(store_path, run_id, os.path.join(out, name + '.csv'))
     with open(os.path.join(out, name + '.json'), 'w') as f:
@@ -165,7 +187,7 @@ def _record_of_store(store_path: str, run_id: str) -> dict:
     with TrialStore(store_path) as store:
         stored = store.run_config(run_id)
         ga, replayed = resume_ga(store, run_id, GAConfig.from_dict(stored['ga']),
-                                 _strategy(stored['assist']), 'valve_body')
+                                 _strategy(stored['assist']), store.run_task(run_id))
         origins = _origin_counts(store_path, run_id)
     if not ga.done:
         raise RuntimeError(f'{run_id}: only {replayed} attempts committed, run not complete')
@@ -209,13 +231,23 @@ def validate_held_out(out: str, work_dir: str, n_seeds: int, root: int) -> None:
     Each run is replayed read-only from its store in ``work_dir`` (``masl_ros.validation``);
     the grandparent, the same in every run, is validated once into
     ``<out>/grandparent_held_out.json``; each run file gets ``held_out`` (every clan's final
-    parent, the GA's best clan, and paired differences to the grandparent).
+    parent, the GA's best clan, and paired differences to the grandparent). The cell runs
+    the runs' stored task with its default options, as the controllers do.
     """
     from masl_ros.sim.cell import Cell
     seeds = held_out_seeds(n_seeds, root)
     bank = {'n_seeds': n_seeds, 'root': root, 'seeds': seeds.tolist()}
     files = sorted(f for f in os.listdir(out) if f.endswith('.json') and '_seed' in f)
-    cell = Cell('valve_body')  # the controller's defaults, as tools/validate_run.py
+    tasks = set()
+    for file in files:
+        with open(os.path.join(out, file)) as f:
+            run_id = json.load(f)['run_id']
+        with TrialStore(os.path.join(work_dir, file[:-len('.json')], 'trials.db')) as store:
+            tasks.add(store.run_task(run_id))
+    if len(tasks) != 1:
+        raise RuntimeError(f'the runs in {out} were stored for tasks {sorted(tasks)}; '
+                           f'validate one task at a time')
+    cell = Cell(tasks.pop())
     try:
         grandparent = None
         for file in files:
@@ -261,7 +293,7 @@ def _held_out_best(record: dict) -> dict:
                                  'minus_grandparent_s', 'mean_force_n', 'outcome_counts')}
 
 
-def report(out: str, png: str) -> dict:
+def report(out: str, png: str, title: str = 'valve body') -> dict:
     """Summarise every run file in ``out`` per arm; write summary.json and the PNG."""
     records = {}
     for arm in ARMS:
@@ -307,7 +339,7 @@ def report(out: str, png: str) -> dict:
     grandparent_s = float(np.mean([r['grandparent_time_s'] for runs in records.values()
                                    for r in runs.values()]))
     plot_learning_curves(curves, png, grandparent_s,
-                         f'valve body, {len(seeds)} seeds per arm (mean, min-max band)',
+                         f'{title}, {len(seeds)} seeds per arm (mean, min-max band)',
                          reference_label='grandparent')
     with open(os.path.join(out, 'summary.json'), 'w') as f:
         json.dump(summary, f, indent=1)
@@ -317,6 +349,9 @@ def report(out: str, png: str) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--seeds', type=int, nargs='+', default=[1, 2, 3, 4, 5])
+    parser.add_argument('--study', default='',
+                        help='study file params/<study>.yaml for every arm (default: the '
+                             'valve-body file of each arm)')
     parser.add_argument('--arms', nargs='+', default=list(ARMS), choices=list(ARMS))
     parser.add_argument('--cells', type=int, default=2, help='controller processes per run')
     parser.add_argument('--generations', type=int, default=0,
@@ -338,7 +373,8 @@ def main(argv=None) -> int:
                 if os.path.exists(os.path.join(args.out, f'{arm}_seed{seed}.json')):
                     print(f'{arm} seed {seed}: done already', flush=True)
                     continue
-                record = run_arm(arm, seed, args.out, args.work, args.cells, overrides)
+                record = run_arm(arm, seed, args.out, args.work, args.cells, overrides,
+                                 args.study)
                 q = record['final_quality']
                 print(f'{arm} seed {seed}: {record["n_attempts"]} attempts in '
                       f'{record["wall_s"]:.0f} s wall; best clan time per generation '
@@ -350,7 +386,8 @@ def main(argv=None) -> int:
                       f'on {q.get("n_sequences")} sequences', flush=True)
     if args.held_out:
         validate_held_out(args.out, args.work, args.held_out, args.root)
-    print(json.dumps(report(args.out, args.png), indent=1))
+    title = args.study.replace('_', ' ') if args.study else 'valve body'
+    print(json.dumps(report(args.out, args.png, title), indent=1))
     return 0
 
 
