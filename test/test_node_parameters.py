@@ -102,3 +102,17 @@ def test_the_installed_executable_exits_2_and_says_why(ros_domain, tmp_path):
     graph.close()
     assert 'clearance_m' in open(graph.log_path('bad_cell')).read()
     assert local_ros_environment(ros_domain)['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+
+
+def test_the_valve_body_study_files_hold_the_study_presets_gene_space():
+    study = valve_body_ga_parameters()
+    for path in STUDIES:
+        with open(path) as stream:
+            sections = yaml.safe_load(stream)
+        if sections['/**']['ros__parameters']['task'] != 'valve_body':
+            continue
+        shared = sections['/**']['ros__parameters']
+        assert shared['gene_lo'] == study['lo'].tolist(), path
+        assert shared['gene_hi'] == study['hi'].tolist(), path
+        assert shared['mutable'] == study['mutable'].tolist(), path
+        assert sections['ga_driver']['ros__parameters']['sigma0'] == study['sigma0'].tolist()
