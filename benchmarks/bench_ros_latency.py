@@ -29,9 +29,10 @@ import rclpy
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import Predict
 from masl_ros.nodes.controller import Controller, RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.convert import synthetic_results
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
 from masl_ros.nodes.model import Model
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.studies import random_valve_body_genes
 
 CELL = 'bench_cell'  # the controller's namespace, /bench_cell
 TRAINING_SEQUENCES = 8   # min_sequences of the benchmarked model: one fit, then none
@@ -42,16 +43,6 @@ WARMUP_CALLS = 20
 
 class NoAnswer(RuntimeError):
     """A request of the benchmark went unanswered."""
-
-
-def valve_body_sequences(rng: np.random.Generator, n: int) -> np.ndarray:
-    """Return ``n`` valid valve-body gene sequences: mutable genes of the grandparent redrawn."""
-    study = valve_body_ga_parameters()
-    genes = np.tile(study['grandparent'], (n, 1))
-    mutable = study['mutable']
-    genes[:, mutable] = rng.uniform(study['lo'][mutable], study['hi'][mutable],
-                                    size=(n, int(mutable.sum())))
-    return genes
 
 
 def machine_facts() -> str:
@@ -175,14 +166,10 @@ def train(client_node, service: ServiceRoundTrip, rng: np.random.Generator) -> N
     publisher = client_node.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
     wait_until(lambda: publisher.get_subscription_count() > 0, CALL_TIMEOUT_S,
                'the model to subscribe to the results')
-    for index, genes in enumerate(valve_body_sequences(rng, TRAINING_SEQUENCES)):
-        for repeat in range(TRAINING_REPEATS):
-            publisher.publish(TrialResult(
-                run_id='bench', trial_id=f'synthetic-{index}', repeat_index=repeat,
-                stage_count=1, task='valve_body', outcome=TrialResult.SUCCESS,
-                time_s=float(rng.uniform(1.0, 8.0)), mean_force_n=float(rng.uniform(2.0, 20.0)),
-                genes=genes.tolist()))
-    probe = predict_request(valve_body_sequences(rng, 1))
+    for result in synthetic_results(rng, random_valve_body_genes(rng, TRAINING_SEQUENCES),
+                                    TRAINING_REPEATS, 'bench', 'valve_body'):
+        publisher.publish(result)
+    probe = predict_request(random_valve_body_genes(rng, 1))
     wait_until(lambda: service.call(probe).success, 3 * CALL_TIMEOUT_S, 'the model to train')
 
 
@@ -190,12 +177,12 @@ def model_round_trips(client_node, calls: int, candidates: int, trained: bool,
                       rng: np.random.Generator):
     """Yield (round trip, latencies) of Predict, untrained and (if ``trained``) trained."""
     service = ServiceRoundTrip(client_node, '/model')
-    untrained = predict_request(valve_body_sequences(rng, 1))
+    untrained = predict_request(random_valve_body_genes(rng, 1))
     service.time_calls(untrained, WARMUP_CALLS, want_success=False)
     yield 'Predict, untrained, 1 x 20', service.time_calls(untrained, calls, False)
     if trained:
         train(client_node, service, rng)
-        request = predict_request(valve_body_sequences(rng, candidates))
+        request = predict_request(random_valve_body_genes(rng, candidates))
         service.time_calls(request, WARMUP_CALLS, want_success=True)
         yield f'Predict, trained, {candidates} x 20', service.time_calls(request, calls, True)
 

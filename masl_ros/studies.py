@@ -19,3 +19,13 @@ def valve_body_ga_parameters() -> dict:
         sigma0[index] = VALVE_BODY_SIGMA0[name]
     return {'lo': lo, 'hi': hi, 'mutable': mutable, 'sigma0': sigma0,
             'grandparent': valve_body_reference_genes()}
+
+
+def random_valve_body_genes(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Return ``n`` valid valve-body sequences: the grandparent with its evolved genes redrawn."""
+    study = valve_body_ga_parameters()
+    genes = np.tile(study['grandparent'], (n, 1))
+    mutable = study['mutable']
+    genes[:, mutable] = rng.uniform(study['lo'][mutable], study['hi'][mutable],
+                                    size=(n, int(mutable.sum())))
+    return genes

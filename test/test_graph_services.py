@@ -10,10 +10,11 @@ from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.ga import Attempt, Trial
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.convert import synthetic_results
 from masl_ros.nodes.graph import wait_until
 from masl_ros.nodes.model import Model
 from masl_ros.store import TrialStore
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.studies import random_valve_body_genes, valve_body_ga_parameters
 from masl_ros.trial import AttemptResult, Outcome
 
 pytestmark = pytest.mark.graph
@@ -21,15 +22,6 @@ pytestmark = pytest.mark.graph
 MIN_SEQUENCES = 4
 REPEATS = 2
 STUDY = valve_body_ga_parameters()
-
-
-def valve_body_genes(rng, n):
-    """Return ``n`` valid valve-body sequences: the grandparent with its mutable genes redrawn."""
-    genes = np.tile(STUDY['grandparent'], (n, 1))
-    mutable = STUDY['mutable']
-    genes[:, mutable] = rng.uniform(STUDY['lo'][mutable], STUDY['hi'][mutable],
-                                    size=(n, int(mutable.sum())))
-    return genes
 
 
 def predict_request(genes):
@@ -46,14 +38,10 @@ def train(node, predict):
     rng = np.random.default_rng(3)
     publisher = node.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
     wait_for_subscriber(publisher)
-    for index, genes in enumerate(valve_body_genes(rng, MIN_SEQUENCES)):
-        for repeat in range(REPEATS):
-            publisher.publish(TrialResult(
-                run_id='spec', trial_id=f'synthetic-{index}', repeat_index=repeat,
-                stage_count=1, task='valve_body', outcome=TrialResult.SUCCESS,
-                time_s=float(rng.uniform(1.0, 8.0)), mean_force_n=float(rng.uniform(2.0, 20.0)),
-                genes=genes.tolist()))
-    probe = predict_request(valve_body_genes(rng, 1))
+    for result in synthetic_results(rng, random_valve_body_genes(rng, MIN_SEQUENCES), REPEATS,
+                                    'spec', 'valve_body'):
+        publisher.publish(result)
+    probe = predict_request(random_valve_body_genes(rng, 1))
     wait_until(lambda: call(predict, probe).success, 60.0, 'the model to fit')
 
 
@@ -67,7 +55,7 @@ def model(in_process):
 
 def test_untrained_predict_says_so_and_names_the_sample_count(model):
     _, predict, _ = model
-    answer = call(predict, predict_request(valve_body_genes(np.random.default_rng(0), 3)))
+    answer = call(predict, predict_request(random_valve_body_genes(np.random.default_rng(0), 3)))
     assert not answer.success and not answer.trained
     assert list(answer.scores) == []
     assert 'not trained: 0 attempts' in answer.message
@@ -96,7 +84,7 @@ def test_predict_with_genes_not_splitting_into_candidates_names_the_numbers(
 def test_trained_predict_scores_every_candidate(model):
     probe, predict, _ = model
     train(probe, predict)
-    answer = call(predict, predict_request(valve_body_genes(np.random.default_rng(1), 7)))
+    answer = call(predict, predict_request(random_valve_body_genes(np.random.default_rng(1), 7)))
     assert answer.success and answer.trained, answer.message
     assert len(answer.scores) == 7
     assert all(math.isfinite(score) for score in answer.scores)
@@ -121,10 +109,11 @@ def test_predict_works_across_processes(processes, in_process):
     processes.start('model', 'model', parameters={'min_sequences': MIN_SEQUENCES})
     probe = in_process.plain_node('probe')
     predict, _ = model_clients(probe)
-    untrained = call(predict, predict_request(valve_body_genes(np.random.default_rng(0), 1)))
+    genes = random_valve_body_genes(np.random.default_rng(0), 1)
+    untrained = call(predict, predict_request(genes))
     assert not untrained.success and 'not trained' in untrained.message
     train(probe, predict)
-    answer = call(predict, predict_request(valve_body_genes(np.random.default_rng(1), 5)))
+    answer = call(predict, predict_request(random_valve_body_genes(np.random.default_rng(1), 5)))
     assert answer.success and answer.trained, answer.message
     assert len(answer.scores) == 5
     assert all(math.isfinite(score) for score in answer.scores)
@@ -139,12 +128,12 @@ def test_attempts_missed_on_the_topic_are_read_from_the_store_when_a_request_nam
     rng = np.random.default_rng(5)
     with TrialStore(store_path) as store:  # committed by a driver, never published
         store.open_run('missed', {'k': 1}, task='valve_body')
-        for member, genes in enumerate(valve_body_genes(rng, MIN_SEQUENCES)):
+        for member, genes in enumerate(random_valve_body_genes(rng, MIN_SEQUENCES)):
             trial = Trial(f'g0-c0-m{member}', 0, 0, member, genes)
             for repeat in range(REPEATS):
                 store.record(Attempt('missed', trial, repeat, 0), AttemptResult(
                     Outcome.SUCCESS, float(rng.uniform(1.0, 8.0)), 5.0), 0.5)
-    request = predict_request(valve_body_genes(rng, 3))
+    request = predict_request(random_valve_body_genes(rng, 3))
     request.run_id, request.min_attempts = 'missed', MIN_SEQUENCES * REPEATS
     answer = call(predict, request)
     assert answer.success, answer.message

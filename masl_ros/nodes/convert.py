@@ -107,3 +107,18 @@ def task_options(text: str) -> dict:
     if not isinstance(options, dict):
         raise ValueError(f'task_options {text!r} is not a mapping like "{{name: value}}"')
     return options
+
+
+def synthetic_results(rng: np.random.Generator, genes: np.ndarray, repeats: int,
+                      run_id: str, task: str) -> list:
+    """
+    Return successful TrialResults for ``repeats`` attempts of each sequence (rows).
+
+    Times uniform in [1, 8] s and forces in [2, 20] N: data to train a model node on in
+    tests and benchmarks, without running a cell.
+    """
+    return [TrialResult(run_id=run_id, trial_id=f'synthetic-{index}', repeat_index=repeat,
+                        stage_count=len(row) // 20, task=task, outcome=TrialResult.SUCCESS,
+                        time_s=float(rng.uniform(1.0, 8.0)),
+                        mean_force_n=float(rng.uniform(2.0, 20.0)), genes=row.tolist())
+            for index, row in enumerate(genes) for repeat in range(repeats)]
