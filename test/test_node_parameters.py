@@ -1,6 +1,7 @@
 """Parameter files: every shipped file loads; a broken one stops the node naming what is wrong."""
 
 import glob
+import math
 import os
 
 import pytest
@@ -65,12 +66,24 @@ def broken_file(tmp_path, node_name, text):
     (Model, 'model', 'beta: 1.5', 'beta'),
     (GaDriver, 'ga_driver', 'n_clans: 0', 'n_clans'),
     (GaDriver, 'ga_driver', 'assist: always', "'always' is not one of none"),
+    (GaDriver, 'ga_driver', 'task: no_such_task',
+     "'no_such_task' is not one of pentagon_puzzle, valve_body"),
+    (Model, 'model', 'task: no_such_task',
+     "'no_such_task' is not one of '' (empty), pentagon_puzzle, valve_body"),
 ])
 def test_a_broken_parameter_file_names_the_parameter_and_what_is_allowed(
         node_class, node_name, text, named, ros_domain, tmp_path):
     with pytest.raises(ParameterError) as error:
         build(node_class, ros_domain, tmp_path, broken_file(tmp_path, node_name, text))
     assert named in str(error.value)
+
+
+def test_integers_in_a_file_are_taken_for_double_parameters(ros_domain, tmp_path):
+    lo = [math.floor(v) for v in valve_body_ga_parameters()['lo']]   # doubles, as integers
+    path = broken_file(tmp_path, 'model', f'beta: 1\ngene_lo: {lo}')
+    node = build(Model, ros_domain, tmp_path, path)
+    assert node.config['beta'] == 1.0 and isinstance(node.config['beta'], float)
+    assert node.config['gene_lo'] == [float(v) for v in lo]
 
 
 def test_inconsistent_ga_vectors_are_all_named_at_once(ros_domain, tmp_path):

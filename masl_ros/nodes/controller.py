@@ -31,8 +31,9 @@ PARAMETERS = (
               'Options of the task as a YAML mapping, e.g. "{offset_range_m: 0.003, '
               'clearance_m: 0.001}" (docs/genes.md, Tasks); empty: the task defaults.'),
     ParamSpec('wrench_rate_hz', 0.0,
-              'Rate of the wrist wrench and joint state streams in simulated time, Hz; 0 = off.',
-              minimum=0.0, maximum=1000.0),
+              'Rate of the wrist wrench and joint state streams in simulated time, Hz; 0 = off. '
+              'Live: a new rate applies at once, switching on from 0 from the next attempt.',
+              minimum=0.0, maximum=1000.0, live=True),
     ParamSpec('max_queued_attempts', 1000, 'Attempts held while the robot is busy.',
               minimum=1, maximum=100000),
 )
@@ -116,7 +117,8 @@ class Controller(Node):
         return reply
 
     def _stream(self, state) -> None:
-        if state.time_s - self._last_stream_s < 1.0 / self.config['wrench_rate_hz']:
+        rate_hz = self.config['wrench_rate_hz']  # live: may change during an attempt
+        if rate_hz <= 0.0 or state.time_s - self._last_stream_s < 1.0 / rate_hz:
             return
         self._last_stream_s = state.time_s
         stamp = self.get_clock().now().to_msg()

@@ -20,6 +20,7 @@ from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
 from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.tasks import task_names
 
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 AUTO = 'auto'
@@ -28,7 +29,8 @@ _STUDY = valve_body_ga_parameters()
 PARAMETERS = (
     ParamSpec('run_id', 'valve_body', 'Run name; restarting with the same id resumes the run.'),
     ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing).'),
-    ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).'),
+    ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).',
+              choices=task_names()),
     ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
     ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower bound of every gene element.'),
     ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper bound of every gene element.'),

@@ -19,11 +19,13 @@ from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamS
 from masl_ros.scoring import Scoring
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.tasks import task_names
 
 _STUDY = valve_body_ga_parameters()
 
 PARAMETERS = (
-    ParamSpec('task', 'valve_body', 'Learn only results of this task.'),
+    ParamSpec('task', 'valve_body', 'Learn only results of this task ("" = of every task).',
+              choices=('',) + tuple(task_names())),
     ParamSpec('store_path', '', 'Trial store to learn from at start, and to catch up from '
               'when a request names attempts not heard on the topic ("" = none).'),
     ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower gene bounds; inputs map to [-1, 1].'),

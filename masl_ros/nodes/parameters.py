@@ -1,18 +1,27 @@
-"""Declare a node's parameters once, with descriptors and ranges; read them into a snapshot."""
+"""
+Declare a node's parameters once, with descriptors and ranges; read them into a snapshot.
+
+A parameter is read only at start (declared read-only: ``ros2 param set`` is refused)
+unless its spec says ``live``: then a set is validated like the start-time check and,
+once accepted, shows in the node's snapshot at once.
+"""
 
 from dataclasses import dataclass
 import math
 from types import MappingProxyType
 from typing import Any, Optional, Sequence
 
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
 from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
                               ParameterException)
+from rclpy.logging import LoggingSeverity
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 # Parameters rclpy itself may receive for any node.
 _BUILT_IN = frozenset({'use_sim_time', 'start_type_description_service'})
+LOG_LEVELS = ('debug', 'info', 'warn', 'error', 'fatal')
 
 
 class ParameterError(ValueError):
@@ -29,13 +38,17 @@ class ParamSpec:
     minimum: Optional[float] = None
     maximum: Optional[float] = None
     choices: Sequence[str] = ()
+    live: bool = False
 
     def descriptor(self) -> ParameterDescriptor:
-        """Build the ROS descriptor, with a range where one applies."""
+        """Build the ROS descriptor, with a range where one applies; read-only unless live."""
         text = self.description
         if self.choices:
-            text += ' One of: ' + ', '.join(self.choices) + '.'
-        descriptor = ParameterDescriptor(name=self.name, description=text)
+            text += f' One of: {_names(self.choices)}.'
+        descriptor = ParameterDescriptor(
+            name=self.name, description=text, read_only=not self.live,
+            additional_constraints='' if self.live else
+            'read at start only: give it with -p or a parameter file and restart the node')
         if self.minimum is None and self.maximum is None:
             return descriptor
         if isinstance(self.default, bool) or not isinstance(self.default, (int, float)):
@@ -51,7 +64,7 @@ class ParamSpec:
     def check(self, value: Any) -> Optional[str]:
         """Say what is wrong with ``value`` beyond its type and scalar range, or None."""
         if self.choices and value not in self.choices:
-            return f'{value!r} is not one of {", ".join(self.choices)}'
+            return f'{value!r} is not one of {_names(self.choices)}'
         if isinstance(value, float) and not math.isfinite(value):
             return f'{value!r} is not a finite number'
         if isinstance(value, (list, tuple)):
@@ -64,17 +77,27 @@ class ParamSpec:
         return None
 
 
+LOG_LEVEL = ParamSpec('log_level', 'info', "Severity threshold of this node's logger; "
+                      'takes effect at once when set.', choices=LOG_LEVELS, live=True)
+
+
 def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> MappingProxyType:
     """
-    Declare every spec on ``node`` and return the values read, frozen.
+    Declare every spec (and ``log_level``) on ``node``; return the values read, frozen.
 
     Raises ParameterError naming every unknown key, wrong type and out-of-range
-    value found in the node's overrides (parameter files and command line).
+    value found in the node's overrides (parameter files and command line). An
+    integer is taken for a double parameter (``-p rate:=100``), at start and when set.
+    The mapping returned is a read-only view: a live parameter set later shows in it.
     """
+    specs = tuple(specs) + (LOG_LEVEL,)
     problems = []
     values = {}
     known = {spec.name for spec in specs}
     for spec in specs:
+        override = node._parameter_overrides.get(spec.name)
+        if override is not None:
+            node._parameter_overrides[spec.name] = _as_declared(override, spec.default)
         try:
             value = node.declare_parameter(spec.name, spec.default, spec.descriptor()).value
         except InvalidParameterTypeException as error:
@@ -97,7 +120,52 @@ def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> MappingProxyTy
     if problems:
         raise ParameterError('invalid parameters for node {}:\n  {}'.format(
             node.get_fully_qualified_name(), '\n  '.join(problems)))
+    by_name = {spec.name: spec for spec in specs}
+    node.add_pre_set_parameters_callback(
+        lambda parameters: [_as_declared(p, by_name[p.name].default) if p.name in by_name
+                            else p for p in parameters])
+    node.add_on_set_parameters_callback(lambda parameters: _check_set(by_name, parameters))
+    node.add_post_set_parameters_callback(lambda parameters: _apply_set(node, values, parameters))
+    if LOG_LEVEL.name in node._parameter_overrides:
+        _set_log_level(node, values[LOG_LEVEL.name])
     return MappingProxyType(values)
+
+
+def _names(choices: Sequence[str]) -> str:
+    return ', '.join(choice or "'' (empty)" for choice in choices)
+
+
+def _as_declared(parameter: Parameter, default: Any) -> Parameter:
+    """Return ``parameter`` as a double (array) if it holds integers where ``default`` floats."""
+    value = parameter.value
+    if isinstance(default, float) and parameter.type_ == Parameter.Type.INTEGER:
+        return Parameter(parameter.name, Parameter.Type.DOUBLE, float(value))
+    if (isinstance(default, list) and default and isinstance(default[0], float)
+            and parameter.type_ == Parameter.Type.INTEGER_ARRAY):
+        return Parameter(parameter.name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in value])
+    return parameter
+
+
+def _check_set(by_name: dict, parameters) -> SetParametersResult:
+    """Refuse a set that the start-time check would refuse (types and ranges: rclpy's)."""
+    for parameter in parameters:
+        spec = by_name.get(parameter.name)
+        reason = spec.check(parameter.value) if spec is not None else None
+        if reason:
+            return SetParametersResult(successful=False, reason=f'{parameter.name}: {reason}')
+    return SetParametersResult(successful=True)
+
+
+def _apply_set(node: Node, values: dict, parameters) -> None:
+    for parameter in parameters:
+        if parameter.name in values:
+            values[parameter.name] = parameter.value
+        if parameter.name == LOG_LEVEL.name:
+            _set_log_level(node, parameter.value)
+
+
+def _set_log_level(node: Node, level: str) -> None:
+    node.get_logger().set_level(getattr(LoggingSeverity, level.upper()))
 
 
 def as_parameters(overrides: dict) -> list:
