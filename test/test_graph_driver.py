@@ -22,6 +22,7 @@ from masl_ros.runner import resume_ga, run
 from masl_ros.sim.cell import Cell
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.trial import AttemptResult, Outcome
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
@@ -118,6 +119,21 @@ def test_a_driver_killed_mid_run_resumes_to_the_uninterrupted_result(processes, 
         cell.close()
     np.testing.assert_array_equal(ga.parents, reference.parents)
     assert [s.to_dict() for s in ga.history] == [s.to_dict() for s in reference.history]
+
+
+def test_a_driver_started_on_a_finished_run_with_exit_when_done_exits_0(processes, tmp_path):
+    overrides = small_run(n_clans=1, n_children=1, n_repeats=1, n_generations=1)
+    store_path = str(tmp_path / 'trials.db')
+    with TrialStore(store_path) as store:   # the whole run, already in the store
+        run(store, 'finished', ga_config(overrides),
+            lambda attempt: AttemptResult(Outcome.SUCCESS, time_s=2.0, mean_force_n=5.0,
+                                          peak_force_n=8.0, stages_completed=1), task=TASK)
+    driver = processes.start('driver', 'ga_driver', parameters={
+        'run_id': 'finished', 'store_path': store_path, 'exit_when_done': True, **overrides})
+    returncode = driver.wait(timeout=60)
+    log = open(processes.log_path('driver')).read()
+    assert returncode == 0, log
+    assert "run 'finished' complete" in log and 'Traceback' not in log
 
 
 @pytest.fixture

@@ -208,7 +208,13 @@ class GaDriver(Node):
         if self.config['learning_curve_png'] and self.ga.history:
             save_learning_curve(self.ga.history, self.config['learning_curve_png'])
         if self.config['exit_when_done']:
-            self.context.try_shutdown()
+            # From a timer, not here: on a run finished already this runs in the
+            # constructor, and a context shut down before spinning fails the executor.
+            self._exit_timer = self.create_timer(0.0, self._exit)
+
+    def _exit(self) -> None:
+        self._exit_timer.cancel()
+        self.context.try_shutdown()
 
     def destroy_node(self):
         """Close the trial store (everything is committed already), then leave the graph."""
