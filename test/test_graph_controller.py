@@ -67,7 +67,21 @@ def test_the_service_answers_while_topic_attempts_are_queued(cell):
     answer = call(client, RunAttempt.Request(sequence=sequence(trial_id='on-demand')))
     assert answer.result.trial_id == 'on-demand'
     assert answer.result.outcome == TrialResult.SUCCESS, answer.result.detail
-    assert len(inbox.wait_for(4)) == 4
+    assert len(inbox.wait_for(3)) == 3
+
+
+def test_a_service_attempt_is_answered_under_the_cells_own_name_and_not_published(cell):
+    # A result on /trial_results is GA data: the model learns it. An attempt run by
+    # hand is answered to its caller alone, under the name of the cell that ran it.
+    probe, publisher, inbox = cell
+    client = probe.create_client(RunAttempt, '/cell_1/run_attempt')
+    request = sequence(trial_id='by-hand')
+    request.cell_id = 'cell_2'
+    answer = call(client, RunAttempt.Request(sequence=request))
+    assert answer.result.cell_id == 'cell_1' and answer.result.trial_id == 'by-hand'
+    publisher.publish(sequence(trial_id='after'))   # topic results still go out, in order
+    (published,) = inbox.wait_for(1)
+    assert published.trial_id == 'after'
 
 
 def test_the_same_seed_and_genes_give_the_same_result(cell):

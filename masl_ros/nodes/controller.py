@@ -40,7 +40,11 @@ PARAMETERS = (
 
 
 class Controller(Node):
-    """A cell: gene sequences in on ``gene_sequence``, results out on ``/trial_results``."""
+    """
+    A cell: gene sequences in on ``gene_sequence``, results out on ``/trial_results``.
+
+    An attempt asked for on the ``run_attempt`` service is answered to the caller only.
+    """
 
     def __init__(self, **kwargs):
         super().__init__('controller', **kwargs)
@@ -90,9 +94,11 @@ class Controller(Node):
                     continue
                 started = time.perf_counter()
                 result = self._attempt(msg)
-                reply = self._publish(msg, result, time.perf_counter() - started)
-                if done is not None:
-                    done.set_result(reply)
+                if done is None:
+                    self._publish(msg, result, time.perf_counter() - started)
+                else:  # by hand: the caller's answer only, kept off the GA's data
+                    done.set_result(self._reply(msg, result, self.cell_id,
+                                                time.perf_counter() - started))
         finally:
             self._cell.close()
 
@@ -108,13 +114,14 @@ class Controller(Node):
             self.get_logger().error(f'attempt {msg.trial_id}/{msg.repeat_index} failed: {error}')
             return AttemptResult(Outcome.ERROR, detail=f'{type(error).__name__}: {error}')
 
-    def _publish(self, msg, result: AttemptResult, wall_time_s: float) -> TrialResult:
-        # Answer under the name the sender addressed this cell by, so it can match the reply.
-        reply = result_msg(msg, result, msg.cell_id or self.cell_id, self.config['task'],
-                           wall_time_s,
-                           self.get_clock().now().to_msg())
-        self._results.publish(reply)
-        return reply
+    def _publish(self, msg, result: AttemptResult, wall_time_s: float) -> None:
+        # Answer under the name the driver addressed this cell by, so it can match the reply.
+        self._results.publish(self._reply(msg, result, msg.cell_id or self.cell_id,
+                                          wall_time_s))
+
+    def _reply(self, msg, result: AttemptResult, cell_id: str, wall_time_s: float):
+        return result_msg(msg, result, cell_id, self.config['task'], wall_time_s,
+                          self.get_clock().now().to_msg())
 
     def _stream(self, state) -> None:
         rate_hz = self.config['wrench_rate_hz']  # live: may change during an attempt
