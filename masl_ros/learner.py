@@ -64,9 +64,10 @@ class Learner:
         self._rows = []  # (key, genes, score)
         self._run_attempts = collections.Counter()
         self._sequences = set()
-        self._generation = -1
+        # Latest generation logged per run: each run numbers its generations from 0.
+        self._generations = {}
         self._sequences_at_fit = 0
-        self._generation_at_fit = -1
+        self._generations_at_fit = {}
         self.fit: Optional[Fit] = None
 
     @property
@@ -96,7 +97,8 @@ class Learner:
             self._rows.append((tuple(key), row, score))
             self._run_attempts[key[0]] += 1
             self._sequences.add(row.tobytes())
-            self._generation = max(self._generation, generation)
+            if generation >= 0:
+                self._generations[key[0]] = max(self._generations.get(key[0], -1), generation)
         return True
 
     def due(self) -> bool:
@@ -106,7 +108,10 @@ class Learner:
         if self.fit is None:
             return True
         if self.refit_policy == EVERY_GENERATION:
-            return self._generation > self._generation_at_fit
+            with self._lock:
+                latest = dict(self._generations)
+            return any(generation > self._generations_at_fit.get(run_id, -1)
+                       for run_id, generation in latest.items())
         return self.n_sequences - self._sequences_at_fit >= self.refit_every
 
     def training_set(self) -> TrainingSet:
@@ -122,21 +127,21 @@ class Learner:
         """
         with self._lock:
             rows = sorted(self._rows, key=lambda r: r[0])
-            sequences, generation = self.n_sequences, self._generation
+            sequences, generations = self.n_sequences, dict(self._generations)
             run_attempts = dict(self._run_attempts)
         if not rows:
             raise NotTrained('nothing to fit: no attempts logged')
         data = group_repeats(np.array([r[1] for r in rows]), np.array([r[2] for r in rows]))
-        return data, sequences, generation, run_attempts
+        return data, sequences, generations, run_attempts
 
     def refit(self) -> Fit:
         """Fit a new model on everything logged so far and make it the one that answers."""
         with self._fitting:
-            data, sequences, generation, run_attempts = self._snapshot()
+            data, sequences, generations, run_attempts = self._snapshot()
             started = time.perf_counter()
             model = self.make_model(self.lo, self.hi).fit(data.genes, data.mean)
             self.fit = Fit(model, data, time.perf_counter() - started, run_attempts)
-            self._sequences_at_fit, self._generation_at_fit = sequences, generation
+            self._sequences_at_fit, self._generations_at_fit = sequences, generations
             return self.fit
 
     def fit_covering(self, run_id: str, min_attempts: int, timeout_s: float) -> Fit:

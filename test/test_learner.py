@@ -26,8 +26,8 @@ def make_learner(**kwargs):
     return Learner(LO, HI, MUTABLE, SCORING, small_model, **kwargs)
 
 
-def key(n, repeat=0):
-    return AttemptKey('run', f'g0-c0-m{n}', repeat)
+def key(n, repeat=0, run_id='run'):
+    return AttemptKey(run_id, f'g0-c0-m{n}', repeat)
 
 
 def genes(n):
@@ -39,10 +39,11 @@ def success(time_s):
     return AttemptResult(Outcome.SUCCESS, time_s=time_s, mean_force_n=5.0)
 
 
-def log_sequences(learner, n, repeats=1, generation=-1, start=0):
+def log_sequences(learner, n, repeats=1, generation=-1, start=0, run_id='run'):
     for i in range(start, start + n):
         for r in range(repeats):
-            learner.add(key(i, r), genes(i), success(1.0 + 0.3 * i + 0.1 * r), generation)
+            learner.add(key(i, r, run_id), genes(i), success(1.0 + 0.3 * i + 0.1 * r),
+                        generation)
 
 
 def test_an_attempt_seen_twice_is_logged_once():
@@ -123,6 +124,28 @@ def test_every_generation_is_due_when_a_later_generation_is_logged():
     assert learner.due()
     learner.refit()
     log_sequences(learner, 1, generation=0, start=26)  # a late result of an older generation
+    assert not learner.due()
+
+
+def test_every_generation_is_due_again_when_a_second_run_starts_from_generation_0():
+    # One model node serves run after run: each run numbers its generations from 0.
+    learner = make_learner(refit_policy=EVERY_GENERATION, min_sequences=2)
+    for generation in range(3):
+        log_sequences(learner, 5, generation=generation, start=5 * generation, run_id='first')
+    learner.refit()
+    log_sequences(learner, 5, generation=0, start=15, run_id='second')
+    assert learner.due()
+    learner.refit()
+    assert learner.fit.data.n_sequences == 20
+    log_sequences(learner, 5, generation=1, start=20, run_id='second')
+    assert learner.due()
+
+
+def test_an_attempt_run_by_hand_never_makes_a_generation_fit_due():
+    learner = make_learner(refit_policy=EVERY_GENERATION, min_sequences=2)
+    log_sequences(learner, 5, generation=0)
+    learner.refit()
+    log_sequences(learner, 5, start=5, run_id='manual')   # generation -1: not the GA's
     assert not learner.due()
 
 
