@@ -69,6 +69,7 @@ class Learner:
         self._sequences_at_fit = 0
         self._generations_at_fit = {}
         self.fit: Optional[Fit] = None
+        self.n_unconverged_fits = 0  # fits stopped by the model's epoch cap
 
     @property
     def n_attempts(self) -> int:
@@ -141,6 +142,7 @@ class Learner:
             started = time.perf_counter()
             model = self.make_model(self.lo, self.hi).fit(data.genes, data.mean)
             self.fit = Fit(model, data, time.perf_counter() - started, run_attempts)
+            self.n_unconverged_fits += not getattr(model, 'converged_', True)
             self._sequences_at_fit, self._generations_at_fit = sequences, generations
             return self.fit
 

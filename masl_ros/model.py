@@ -1,9 +1,11 @@
 """The assistive model: an MLP mapping a full gene vector to one performance value."""
 
 import numbers
+import warnings
 
 import numpy as np
 from sklearn.base import BaseEstimator, RegressorMixin
+from sklearn.exceptions import ConvergenceWarning
 from sklearn.neural_network import MLPRegressor
 from sklearn.utils.validation import check_is_fitted
 
@@ -131,7 +133,18 @@ class PerformanceModel(RegressorMixin, BaseEstimator):
             hidden_layer_sizes=self.hidden_layer_sizes, activation=self.activation,
             solver=self.solver, alpha=self.alpha, max_iter=self.max_epochs, tol=self.tol,
             random_state=_seed(self.random_state))
-        self.mlp_.fit(to_unit(X, lo, hi), target, sample_weight=sample_weight)
+        # A fit that stops at the epoch cap is an answer, not an error: say so in
+        # converged_ rather than in a ConvergenceWarning on stderr per fit.
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter('always', ConvergenceWarning)
+            self.mlp_.fit(to_unit(X, lo, hi), target, sample_weight=sample_weight)
+        self.converged_ = True
+        for warning in caught:
+            if issubclass(warning.category, ConvergenceWarning):
+                self.converged_ = False
+            else:
+                warnings.warn_explicit(warning.message, warning.category, warning.filename,
+                                       warning.lineno)
         self.n_features_in_ = lo.size
         self.n_iter_ = self.mlp_.n_iter_
         self.loss_ = self.mlp_.loss_

@@ -2,7 +2,8 @@
 
 from geometry_msgs.msg import WrenchStamped
 import pytest
-from rclpy.qos import qos_profile_sensor_data
+from rcl_interfaces.msg import Log
+from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 
 from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import GeneSequence, TrialResult
@@ -12,6 +13,7 @@ from masl_ros.nodes.controller import Controller, RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
+RELIABLE = ReliabilityPolicy.RELIABLE
 
 
 def sequence(trial_id='t0', repeat=0, genes=None, stage_count=1, task='', seed=7):
@@ -49,14 +51,21 @@ def test_a_gene_sequence_comes_back_as_a_result_with_its_ids(cell):
     ({'genes': [9.0] + [0.0] * 19}, 'primitive id'),
     ({'genes': valve_body_reference_genes().tolist()[:6] + [0.5]
       + valve_body_reference_genes().tolist()[7:]}, 'outside'),
-    ({'task': 'sun_gear'}, "unknown task 'sun_gear'"),
+    ({'task': 'sun_gear'}, "unknown task 'sun_gear'; known tasks: pentagon_puzzle, valve_body"),
+    ({'task': 'pentagon_puzzle'},
+     "task 'pentagon_puzzle' is not this cell's: it runs 'valve_body'"),
 ])
-def test_a_bad_request_is_answered_invalid_with_the_reason(cell, request_kwargs, reason):
-    _, publisher, inbox = cell
+def test_a_bad_request_is_answered_invalid_with_the_reason_and_logged(
+        cell, request_kwargs, reason):
+    probe, publisher, inbox = cell
+    logs = Inbox(probe, Log, '/rosout', QoSProfile(depth=1000, reliability=RELIABLE))
     publisher.publish(sequence(trial_id='bad', **request_kwargs))
     (result,) = inbox.wait_for(1)
     assert result.outcome == TrialResult.INVALID_PARAMETERS
     assert reason in result.detail
+    (logged,) = logs.wait_for(1, 10.0, where=lambda m: m.name == 'cell_1.controller'
+                              and 'refused' in m.msg)
+    assert "'spec'/'bad'/0" in logged.msg and reason in logged.msg
 
 
 def test_the_service_answers_while_topic_attempts_are_queued(cell):

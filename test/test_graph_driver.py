@@ -12,10 +12,10 @@ from rcl_interfaces.msg import Log
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from graph_helpers import Inbox, wait_for_subscriber
-from masl_interfaces.msg import TrialResult
+from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
 from masl_ros.gene_space import GAConfig
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
-from masl_ros.nodes.ga_driver import GaDriver
+from masl_ros.nodes.ga_driver import GaDriver, LATCHED
 from masl_ros.nodes.graph import local_ros_environment, ProcessGraph, wait_until
 from masl_ros.nodes.parameters import ParameterError
 from masl_ros.runner import resume_ga, run
@@ -27,6 +27,7 @@ from masl_ros.trial import AttemptResult, Outcome
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
 TASK = 'valve_body'
+ROSOUT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 
 def small_run(**sizes) -> dict:
@@ -136,6 +137,52 @@ def test_a_driver_started_on_a_finished_run_with_exit_when_done_exits_0(processe
     assert "run 'finished' complete" in log and 'Traceback' not in log
 
 
+def fake_cell(probe, name: str) -> None:
+    """Answer every attempt sent to cell ``name`` at once with a success (no physics)."""
+    results = probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+
+    def answer(msg):
+        results.publish(TrialResult(
+            run_id=msg.run_id, trial_id=msg.trial_id, repeat_index=msg.repeat_index,
+            stage_count=msg.stage_count, cell_id=msg.cell_id, task=msg.task, seed=msg.seed,
+            outcome=TrialResult.SUCCESS, time_s=2.0, mean_force_n=5.0, peak_force_n=8.0,
+            stages_completed=1, genes=msg.genes))
+    probe.create_subscription(GeneSequence, f'/{name}/gene_sequence', answer, TRIAL_QOS)
+
+
+@pytest.fixture
+def two_generations(in_process, tmp_path, monkeypatch):
+    """Run 2 generations on a fake cell, the store given relative to the driver's cwd."""
+    monkeypatch.chdir(tmp_path)
+    probe = in_process.plain_node('probe')
+    logs = Inbox(probe, Log, '/rosout', ROSOUT_QOS)
+    summaries = Inbox(probe, GenerationSummary, '/generation_summary', LATCHED)
+    fake_cell(probe, 'fake')
+    driver = in_process.add(GaDriver, parameters={
+        'run_id': 'numbered', 'store_path': 'relative.db', 'cells': ['fake'],
+        **small_run(n_clans=1, n_children=1, n_repeats=1, n_generations=2)})
+    wait_until(lambda: driver.ga.done, 60.0, 'the run on the fake cell to finish')
+    logs.wait_for(1, 10.0, where=lambda m: 'complete' in m.msg)
+    lines = [m.msg for m in logs.messages if m.name == driver.get_logger().name]
+    return driver, summaries.wait_for(2), lines
+
+
+def test_generations_are_numbered_from_0_in_the_summaries_and_the_log(two_generations):
+    _, summaries, lines = two_generations
+    assert [(m.generation, m.generations) for m in summaries] == [(0, 2), (1, 2)]
+    done = [line for line in lines if ' done: best clan' in line]
+    numbered = [line.split(' done')[0] for line in done]
+    assert numbered == ['generation 0 (1 of 2)', 'generation 1 (2 of 2)']
+
+
+def test_a_relative_store_path_is_resolved_and_logged_as_an_absolute_path(
+        two_generations, tmp_path):
+    driver, _, lines = two_generations
+    absolute = str(tmp_path / 'relative.db')
+    assert driver.store.path == absolute and len(committed(absolute, 'numbered')) == 4
+    assert any(f'store {absolute}' in line for line in lines), lines
+
+
 @pytest.fixture
 def idle_driver(in_process, tmp_path):
     """Start a driver whose only cell never appears (nothing is sent); add a probe."""
@@ -143,8 +190,7 @@ def idle_driver(in_process, tmp_path):
     driver = in_process.add(GaDriver, parameters={
         'run_id': 'bad_input', 'store_path': store_path, 'cells': ['nobody'], **small_run()})
     probe = in_process.plain_node('probe')
-    rosout_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-    logs = Inbox(probe, Log, '/rosout', rosout_qos)
+    logs = Inbox(probe, Log, '/rosout', ROSOUT_QOS)
     publisher = probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
     wait_for_subscriber(publisher)
     return driver, publisher, logs, store_path

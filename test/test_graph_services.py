@@ -4,8 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from rcl_interfaces.msg import Log
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-from graph_helpers import call, wait_for_subscriber
+from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.ga import Attempt, Trial
@@ -71,14 +73,19 @@ def test_untrained_quality_says_so_and_names_the_sample_count(model):
 
 
 @pytest.mark.parametrize('n_genes, gene_length', [(25, 20), (20, 0)])
-def test_predict_with_genes_not_splitting_into_candidates_names_the_numbers(
+def test_predict_with_genes_not_splitting_into_candidates_names_the_numbers_and_logs_it(
         model, n_genes, gene_length):
-    _, predict, _ = model
+    probe, predict, _ = model
+    logs = Inbox(probe, Log, '/rosout', QoSProfile(depth=1000,
+                                                   reliability=ReliabilityPolicy.RELIABLE))
     answer = call(predict, Predict.Request(gene_length=gene_length, genes=[1.0] * n_genes))
     assert not answer.success
     assert list(answer.scores) == []
     assert f'{n_genes} genes' in answer.message
     assert f'gene_length {gene_length}' in answer.message
+    (logged,) = logs.wait_for(1, 10.0, where=lambda m: m.name == 'model'
+                              and 'refused' in m.msg)
+    assert answer.message in logged.msg
 
 
 def test_trained_predict_scores_every_candidate(model):
@@ -138,3 +145,10 @@ def test_attempts_missed_on_the_topic_are_read_from_the_store_when_a_request_nam
     answer = call(predict, request)
     assert answer.success, answer.message
     assert answer.n_sequences == MIN_SEQUENCES and len(answer.scores) == 3
+
+
+def test_a_relative_store_path_is_taken_from_the_working_directory(
+        in_process, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    node = in_process.add(Model, parameters={'store_path': 'relative.db'})
+    assert node.store_path == str(tmp_path / 'relative.db')

@@ -149,6 +149,15 @@ def test_an_attempt_run_by_hand_never_makes_a_generation_fit_due():
     assert not learner.due()
 
 
+def test_fits_stopped_by_the_epoch_cap_are_counted():
+    capped = Learner(LO, HI, MUTABLE, SCORING, lambda lo, hi: PerformanceModel(
+        lo, hi, hidden_layer_sizes=(8,), max_epochs=1, random_state=0), min_sequences=2)
+    log_sequences(capped, 5)
+    capped.refit()
+    capped.refit()
+    assert capped.n_unconverged_fits == 2
+
+
 def test_untrained_predict_and_quality_say_how_much_is_logged():
     learner = make_learner(min_sequences=5)
     log_sequences(learner, 2, repeats=3)

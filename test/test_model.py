@@ -1,5 +1,7 @@
 """The assistive model: normalisation, estimator contract, reproducibility, fit, errors."""
 
+import warnings
+
 import numpy as np
 import pytest
 from sklearn.base import clone
@@ -56,6 +58,16 @@ def test_fit_returns_self_and_sets_learned_attributes():
     assert model.target_half_range_ == pytest.approx((time_s.max() - time_s.min()) / 2)
     assert 0 < model.n_iter_ <= 500
     assert model.loss_ >= 0
+
+
+def test_a_fit_stopped_by_the_epoch_cap_says_so_without_a_warning():
+    genes, time_s = smooth_task(100, np.random.default_rng(0))
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')   # any warning that escapes fails the test
+        capped = PerformanceModel(LO, HI, hidden_layer_sizes=(10,), max_epochs=2,
+                                  random_state=0).fit(genes, time_s)
+    assert capped.converged_ is False
+    assert small_model(random_state=0).fit(genes, time_s).converged_ in (True, False)
 
 
 def test_predicting_before_fitting_is_refused():

@@ -79,8 +79,8 @@ def _print_generation(msg: GenerationSummary, started: float, summaries: list) -
     summaries.append(msg)
     best = max(msg.clans, key=lambda clan: clan.parent_mean_score)
     took_over = sum(clan.child_took_over for clan in msg.clans)
-    print(f'[{time.monotonic() - started:6.1f} s] generation {msg.generation + 1}/'
-          f'{msg.generations}: best clan {best.clan} expected time '
+    print(f'[{time.monotonic() - started:6.1f} s] generation {msg.generation} '
+          f'({msg.generation + 1} of {msg.generations}): best clan {best.clan} expected time '
           f'{best.parent_mean_time_s:.3f} s (score {best.parent_mean_score:.3f}, success '
           f'{best.parent_success_rate:.0%}); {took_over}/{len(msg.clans)} clans changed parent; '
           f'{best.selection or "unassisted"}', flush=True)

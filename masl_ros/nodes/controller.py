@@ -94,6 +94,10 @@ class Controller(Node):
                     continue
                 started = time.perf_counter()
                 result = self._attempt(msg)
+                if result.outcome == Outcome.INVALID_PARAMETERS:
+                    self.get_logger().warning(
+                        f'refused {msg.run_id!r}/{msg.trial_id!r}/{msg.repeat_index}: '
+                        f'{result.detail}', throttle_duration_sec=1.0)
                 if done is None:
                     self._publish(msg, result, time.perf_counter() - started)
                 else:  # by hand: the caller's answer only, kept off the GA's data

@@ -4,6 +4,7 @@ import numpy as np
 import yaml
 
 from masl_interfaces.msg import ClanSummary, GenerationSummary, GeneSequence, TrialResult
+from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
 
 
@@ -50,7 +51,9 @@ def attempt_of(msg: TrialResult) -> AttemptResult:
 def request_problem(msg: GeneSequence, cell_task: str) -> str:
     """Say what makes a request unanswerable by this cell before any physics, or ''."""
     if msg.task and msg.task != cell_task:
-        return f'unknown task {msg.task!r} for this cell: it runs {cell_task!r}'
+        if msg.task in task_names():
+            return f"task {msg.task!r} is not this cell's: it runs {cell_task!r}"
+        return f'unknown task {msg.task!r}; known tasks: {", ".join(task_names())}'
     if msg.stage_count * 20 != len(msg.genes):
         return (f'stage_count {msg.stage_count} needs {msg.stage_count * 20} genes '
                 f'(20 per stage), got {len(msg.genes)}')

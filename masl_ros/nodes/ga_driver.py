@@ -15,7 +15,8 @@ from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.model_client import ModelClient
-from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
+from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
+                                       ParamSpec)
 from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
 from masl_ros.store import RunConfigMismatch, TrialStore
@@ -28,7 +29,8 @@ _STUDY = valve_body_ga_parameters()
 
 PARAMETERS = (
     ParamSpec('run_id', 'valve_body', 'Run name; restarting with the same id resumes the run.'),
-    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing).'),
+    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing); '
+              'a relative path is taken from the working directory and logged absolute.'),
     ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).',
               choices=task_names()),
     ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
@@ -86,7 +88,7 @@ class GaDriver(Node):
                                  f'  {error}') from error
         self.model = ModelClient(self, p['model_node'], p['model_timeout_s'], p['run_id'],
                                  lambda: self.store.count(p['run_id']))
-        self.store = TrialStore(p['store_path'])
+        self.store = TrialStore(absolute_path(p['store_path']))
         try:
             self.driver = Driver(self.store, p['run_id'], self.ga_config, self._strategy(),
                                  p['task'], timeout_s=p['attempt_timeout_s'])
@@ -103,8 +105,8 @@ class GaDriver(Node):
         self.create_timer(10.0, self._log_progress)
         self.get_logger().info(
             f'run {p["run_id"]!r}: {self.ga_config.n_attempts} attempts planned, '
-            f'{self.driver.replayed} '
-            f'resumed from {p["store_path"]}, generation {self.ga.generation}')
+            f'{self.driver.replayed} resumed, store {self.store.path}, '
+            f'generation {self.ga.generation} (generations count from 0)')
         self._publish_best()
         self._log_selection()
 
@@ -181,7 +183,8 @@ class GaDriver(Node):
     def _on_generation(self, summary) -> None:
         best = summary.best_clan
         self.get_logger().info(
-            f'generation {summary.generation + 1}/{self.ga_config.n_generations}: best clan '
+            f'generation {summary.generation} ({summary.generation + 1} of '
+            f'{self.ga_config.n_generations}) done: best clan '
             f'{best.clan} score {best.best_mean_score:.3f}, time {best.best_mean_time_s:.2f} s, '
             f'success {best.best_success_rate:.0%}')
         self._summaries.publish(summary_msg(

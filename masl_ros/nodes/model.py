@@ -15,7 +15,8 @@ from masl_ros.model import PerformanceModel
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, quality_response
 from masl_ros.nodes.entry import run
-from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
+from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
+                                       ParamSpec)
 from masl_ros.scoring import Scoring
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
@@ -27,7 +28,8 @@ PARAMETERS = (
     ParamSpec('task', 'valve_body', 'Learn only results of this task ("" = of every task).',
               choices=('',) + tuple(task_names())),
     ParamSpec('store_path', '', 'Trial store to learn from at start, and to catch up from '
-              'when a request names attempts not heard on the topic ("" = none).'),
+              'when a request names attempts not heard on the topic ("" = none); a relative '
+              'path is taken from the working directory and logged absolute.'),
     ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower gene bounds; inputs map to [-1, 1].'),
     ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper gene bounds; inputs map to [-1, 1].'),
     ParamSpec('mutable', _STUDY['mutable'].tolist(), 'Gene elements the quality surface spans.'),
@@ -66,8 +68,9 @@ class Model(Node):
         self._fit_wanted = threading.Event()
         self._stopping = threading.Event()
         self._last_error = ''
-        if p['store_path']:
-            self._learn_store(p['store_path'])
+        self.store_path = absolute_path(p['store_path'])
+        if self.store_path:
+            self._learn_store(self.store_path)
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
         # Own groups: a prediction must not wait behind a burst of results.
         services = MutuallyExclusiveCallbackGroup()
@@ -99,9 +102,9 @@ class Model(Node):
 
     def _catch_up(self, request) -> None:
         """Read the run's attempts this node missed on the topic from the store, if it has one."""
-        if (self.config['store_path'] and request.min_attempts
+        if (self.store_path and request.min_attempts
                 and self.learner.attempts_of(request.run_id) < request.min_attempts):
-            self._learn_store(self.config['store_path'], request.run_id)
+            self._learn_store(self.store_path, request.run_id)
 
     def _on_result(self, msg: TrialResult) -> None:
         if self.config['task'] and msg.task != self.config['task']:
@@ -150,17 +153,15 @@ class Model(Node):
         response.trained = self.learner.fit is not None
         n = request.gene_length
         if n == 0 or len(request.genes) % n:
-            response.message = (f'{len(request.genes)} genes do not split into candidates of '
-                                f'gene_length {n}')
-            return response
+            return self._refuse('predict', response, f'{len(request.genes)} genes do not split '
+                                f'into candidates of gene_length {n}')
         try:
             self._catch_up(request)
             response.scores = self.learner.predict(
                 np.asarray(request.genes).reshape(-1, n), request.run_id,
                 request.min_attempts, self.config['sync_timeout_s']).tolist()
         except (NotTrained, ValueError) as error:
-            response.message = str(error)
-            return response
+            return self._refuse('predict', response, str(error))
         response.success = True
         response.n_sequences = self.learner.fit.data.n_sequences
         response.message = f'{len(response.scores)} candidates predicted'
@@ -176,11 +177,15 @@ class Model(Node):
                 request.filter_half_width or self.config['filter_half_width'],
                 request.run_id, request.min_attempts, self.config['sync_timeout_s'])
         except (NotTrained, ValueError) as error:
-            response.message = str(error)
-            return response
+            return self._refuse('get_quality', response, str(error))
         response.success = True
         response.message = quality.sampling
         return quality_response(quality, response)
+
+    def _refuse(self, service: str, response, reason: str):
+        self.get_logger().warning(f'refused {service}: {reason}', throttle_duration_sec=1.0)
+        response.message = reason
+        return response
 
     def _publish_diagnostics(self) -> None:
         fit = self.learner.fit
@@ -194,7 +199,8 @@ class Model(Node):
             status.level, status.message = DiagnosticStatus.OK, 'trained'
         values = {'attempts': self.learner.n_attempts, 'sequences': self.learner.n_sequences,
                   'fitted_sequences': fit.data.n_sequences if fit else 0,
-                  'last_fit_s': round(fit.fit_time_s, 3) if fit else 0.0}
+                  'last_fit_s': round(fit.fit_time_s, 3) if fit else 0.0,
+                  'fits_not_converged': self.learner.n_unconverged_fits}
         status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()

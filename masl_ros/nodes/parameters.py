@@ -8,6 +8,7 @@ once accepted, shows in the node's snapshot at once.
 
 from dataclasses import dataclass
 import math
+import os
 from types import MappingProxyType
 from typing import Any, Optional, Sequence
 
@@ -166,6 +167,11 @@ def _apply_set(node: Node, values: dict, parameters) -> None:
 
 def _set_log_level(node: Node, level: str) -> None:
     node.get_logger().set_level(getattr(LoggingSeverity, level.upper()))
+
+
+def absolute_path(path: str) -> str:
+    """Return ``path`` (``~`` expanded) as an absolute path, from the node's working directory."""
+    return os.path.abspath(os.path.expanduser(path)) if path else ''
 
 
 def as_parameters(overrides: dict) -> list:
