@@ -1,6 +1,9 @@
 cmake_minimum_required(VERSION 3.8)
 project(masl_interfaces)
 
+# ROS from the Jazzy wheels: their exported include directories need pointing here.
+include(cmake/wheel_include_fix.cmake)
+
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)

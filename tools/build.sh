@@ -6,18 +6,11 @@ venv=${1:?usage: tools/build.sh VENV}
 top=$(cd "$(dirname "$0")/.." && pwd)
 python=$venv/bin/python
 
-# The Jazzy wheels' exported CMake targets name include directories of the machine
-# that built them; cmake/wheel_include_fix.cmake points them at this interpreter's.
-python_include=$("$python" -c 'import sysconfig; print(sysconfig.get_paths()["include"])')
-numpy_include=$("$python" -c 'import numpy; print(numpy.get_include())')
-
+# masl_interfaces points the Jazzy wheels' include directories at this interpreter's
+# itself (masl_interfaces/cmake/wheel_include_fix.cmake): no extra arguments here.
 cd "$top"
 PATH=$venv/bin:$PATH "$venv/bin/colcon" --log-base build/log build \
   --paths masl_interfaces . \
   --merge-install --install-base "$venv" --build-base build \
   --event-handlers console_direct- console_stderr- summary+ \
-  --cmake-args -DBUILD_TESTING=OFF \
-    "-DPython3_EXECUTABLE=$python" \
-    "-DCMAKE_PROJECT_INCLUDE=$top/cmake/wheel_include_fix.cmake" \
-    "-DMASL_PYTHON_INCLUDE_DIR=$python_include" \
-    "-DMASL_NUMPY_INCLUDE_DIR=$numpy_include"
+  --cmake-args -DBUILD_TESTING=OFF "-DPython3_EXECUTABLE=$python"
