@@ -6,7 +6,7 @@ import numpy as np
 import pybullet
 
 from masl_ros.genes import GeneError, validate_genes
-from masl_ros.sim.force_control import Admittance, ForceControlSettings
+from masl_ros.sim.force_control import ForceControlSettings, Press
 from masl_ros.sim.ft_sensor import FtSensor
 from masl_ros.sim.primitives import pattern_for
 from masl_ros.sim.robot import Robot
@@ -138,7 +138,9 @@ class Cell:
         """Run one primitive until an end condition; raise _StageEnd unless it succeeded."""
         params = stage.params
         pattern = pattern_for(stage)
-        admittance = Admittance(self.settings.force_control)
+        press = Press(self.settings.force_control, params['force_n']) if pattern.presses \
+            else None
+        pattern_reference = np.zeros(4)
         if not self._in_contact():
             self.sensor.tare()
         self.sensor.wrench()
@@ -147,7 +149,6 @@ class Cell:
         axis = start[:3, 2]
         dt_s = self.settings.time_step_s * self.settings.control_period_steps
         stage_time_s = 0.0
-        force_ref_n = params['force_n'] if pattern.presses else 0.0
         while True:
             wrench = self.sensor.wrench()
             self._supervise(wrench, params)
@@ -164,9 +165,13 @@ class Cell:
                 return
             if stage_time_s >= params['timeout_s']:
                 raise _StageEnd(Outcome.TIMEOUT, f'timeout after {stage_time_s:.2f} s')
-            reference = pattern.advance(dt_s)
-            if pattern.presses:
-                reference = reference + admittance.update(wrench, force_ref_n, dt_s)
+            if press is None:
+                reference = pattern.advance(dt_s)
+            else:
+                compliance = press.update(wrench, dt_s)
+                if press.in_contact:   # the pattern holds while the press feeds to contact
+                    pattern_reference = pattern.advance(dt_s)
+                reference = pattern_reference + compliance
             self._command(start, reference)
             self._step()
             stage_time_s += dt_s
