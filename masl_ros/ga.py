@@ -13,6 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from masl_ros.assist import Unassisted
+from masl_ros.gene_space import LCB, PAPER
 
 PARENT = 'parent'
 CHILD = 'child'
@@ -107,7 +108,9 @@ class ClanSummary:
     """
     One clan's generation: how its parent did, who won, and the next sigma.
 
-    Mean times count a failed attempt as ``t_max_s`` (it did not assemble in time).
+    Mean times count a failed attempt as ``t_max_s`` (it did not assemble in time). The
+    parent's numbers are of this generation's attempts; the winner's are of the attempts
+    the selection judged it on (``best_attempts``: R, or more for a pooled parent).
     """
 
     clan: int
@@ -117,6 +120,7 @@ class ClanSummary:
     best_mean_score: float
     best_mean_time_s: float
     best_success_rate: float
+    best_attempts: int
     child_took_over: bool
     sigma_used: np.ndarray
     sigma_next: np.ndarray
@@ -165,6 +169,8 @@ class ClanGA:
         self._planned = dict(planned or {})
         self._parents = np.tile(config.grandparent, (config.n_clans, 1))
         self._sigmas = np.tile(config.sigma0, (config.n_clans, 1))
+        # Each parent's earlier attempts (scores, times, successes), kept when pooling.
+        self._pooled = [_NO_ATTEMPTS] * config.n_clans
         self.generation = 0
         self._start_generation()
 
@@ -290,26 +296,73 @@ class ClanGA:
 
     def _finish_generation(self):
         c = self.config
-        mean_scores = self._scores.mean(axis=2)
-        mean_times_s = self._times_s.mean(axis=2)
-        success_rates = self._succeeded.mean(axis=2)
+        natural_sd = natural_score_sd(self._scores)
         clans = []
         for clan in range(c.n_clans):
             trials = self._plan[clan * (c.n_children + 1):(clan + 1) * (c.n_children + 1)]
-            best_child = 1 + int(np.argmax(mean_scores[clan, 1:]))  # first of equal bests
-            took_over = bool(mean_scores[clan, best_child] > mean_scores[clan, 0])  # ties: parent
+            members = [_MemberAttempts(self._scores[clan, m], self._times_s[clan, m],
+                                       self._succeeded[clan, m])
+                       for m in range(c.n_children + 1)]
+            if c.selection != PAPER:   # the parent keeps its earlier attempts
+                members[0] = self._pooled[clan].extended(members[0])
+            values = [self._selection_value(m, natural_sd) for m in members]
+            best_child = 1 + int(np.argmax(values[1:]))  # first of equal bests
+            took_over = bool(values[best_child] > values[0])  # ties: the parent stays
             winner = best_child if took_over else 0
             sigma_used = self._sigmas[clan].copy()
             # Eq. (2): bimodal learning rate
             self._sigmas[clan] = sigma_used * (c.lambda_s if took_over else c.lambda_f)
             self._parents[clan] = trials[winner].genes
+            self._pooled[clan] = members[winner]
             clans.append(ClanSummary(
-                clan=clan, parent_mean_score=float(mean_scores[clan, 0]),
-                parent_mean_time_s=float(mean_times_s[clan, 0]), best_member=winner,
-                best_mean_score=float(mean_scores[clan, winner]),
-                best_mean_time_s=float(mean_times_s[clan, winner]),
-                best_success_rate=float(success_rates[clan, winner]),
+                clan=clan, parent_mean_score=float(self._scores[clan, 0].mean()),
+                parent_mean_time_s=float(self._times_s[clan, 0].mean()), best_member=winner,
+                best_mean_score=float(members[winner].scores.mean()),
+                best_mean_time_s=float(members[winner].times_s.mean()),
+                best_success_rate=float(members[winner].succeeded.mean()),
+                best_attempts=len(members[winner].scores),
                 child_took_over=took_over, sigma_used=sigma_used,
                 sigma_next=self._sigmas[clan].copy(), best_genes=trials[winner].genes.copy(),
                 note=trials[-1].note))
         return GenerationSummary(self.generation, tuple(clans))
+
+    def _selection_value(self, member, natural_sd):
+        """Return what selection compares: the mean score, or its lower confidence bound."""
+        mean = float(member.scores.mean())
+        if self.config.selection != LCB:
+            return mean
+        n = len(member.scores)
+        own_sd = float(member.scores.std(ddof=1)) if n > 1 else 0.0
+        # A few lucky attempts can agree closely: the spread is at least the natural one.
+        return mean - self.config.lcb_z * max(own_sd, natural_sd) / np.sqrt(n)
+
+
+def natural_score_sd(scores) -> float:
+    """
+    Return the natural spread of one attempt's score in a generation (Eq. 5 in score units).
+
+    ``scores`` has shape (clans, members, repeats): the root mean within-member variance
+    (ddof 1); with one repeat, the spread of all scores (an upper bound).
+    """
+    scores = np.asarray(scores, dtype=float)
+    if scores.shape[-1] < 2:
+        return float(scores.std(ddof=1)) if scores.size > 1 else 0.0
+    return float(np.sqrt(scores.var(axis=-1, ddof=1).mean()))
+
+
+@dataclass(frozen=True, eq=False)
+class _MemberAttempts:
+    """The attempts a member is judged on: scores, times (failure = t_max), successes."""
+
+    scores: np.ndarray
+    times_s: np.ndarray
+    succeeded: np.ndarray
+
+    def extended(self, other) -> '_MemberAttempts':
+        """Return these attempts followed by ``other``'s."""
+        return _MemberAttempts(np.concatenate([self.scores, other.scores]),
+                               np.concatenate([self.times_s, other.times_s]),
+                               np.concatenate([self.succeeded, other.succeeded]))
+
+
+_NO_ATTEMPTS = _MemberAttempts(np.zeros(0), np.zeros(0), np.zeros(0, dtype=bool))

@@ -8,6 +8,12 @@ import numpy as np
 from masl_ros.scoring import score_problems, Scoring
 
 
+PAPER = 'paper'     # this generation's R-attempt means (the paper's protocol)
+POOLED = 'pooled'   # a surviving parent is judged on all its attempts
+LCB = 'lcb'         # pooled, ranked by mean - z * SE
+SELECTIONS = (PAPER, POOLED, LCB)
+
+
 class ConfigError(ValueError):
     """Inconsistent GA parameters; ``problems`` lists every one found, not only the first."""
 
@@ -104,6 +110,12 @@ class GAConfig:
     ``common_offsets`` False is the paper's protocol (each member of a clan draws its own
     start offsets); True gives every member of a clan in a generation the same R offsets
     (common random numbers), so members are compared on equal draws.
+
+    ``selection`` is how a clan's winner is chosen from {parent, children} (``ga.SELECTIONS``):
+    ``'paper'`` compares this generation's R-attempt means; ``'pooled'`` lets a surviving
+    parent keep every attempt it had as parent (and as the child that took over) and
+    compares their mean; ``'lcb'`` pools too and compares lower confidence bounds, mean
+    score minus ``lcb_z`` standard errors (docs/genes.md: the GA's selection options).
     """
 
     lo: np.ndarray
@@ -122,6 +134,8 @@ class GAConfig:
     f_max_n: float = 50.0
     seed: int = 0
     common_offsets: bool = False
+    selection: str = 'paper'
+    lcb_z: float = 1.0
 
     def __post_init__(self):
         problems = []
@@ -139,6 +153,7 @@ class GAConfig:
         problems += _count_problems(self)
         if not isinstance(self.common_offsets, bool):
             problems.append(f'common_offsets must be true or false, got {self.common_offsets!r}')
+        problems += _selection_problems(self.selection, self.lcb_z)
         problems += _rate_problems(self.lambda_s, self.lambda_f)
         problems += score_problems(self.beta, self.t_max_s, self.f_max_n)
         if problems:
@@ -166,8 +181,9 @@ class GAConfig:
         """
         Return plain JSON-able values (lists for vectors), e.g. for the trial store.
 
-        ``common_offsets`` appears only when True: a paper-protocol run draws exactly what
-        it drew before the option existed, so its stored config (and resume) is unchanged.
+        ``common_offsets`` appears only when True, ``selection`` only when not the paper's
+        and ``lcb_z`` only with ``'lcb'``: a paper-protocol run draws exactly what it drew
+        before the options existed, so its stored config (and resume) is unchanged.
         """
         out = {}
         for f in fields(self):
@@ -175,6 +191,10 @@ class GAConfig:
             out[f.name] = value.tolist() if isinstance(value, np.ndarray) else value
         if not self.common_offsets:
             del out['common_offsets']
+        if self.selection == PAPER:
+            del out['selection']
+        if self.selection != LCB:
+            del out['lcb_z']
         return out
 
     @classmethod
@@ -209,6 +229,16 @@ def _count_problems(config):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
                 or value < minimum:
             problems.append(f'{name} must be an integer >= {minimum}, got {value!r}')
+    return problems
+
+
+def _selection_problems(selection, lcb_z):
+    problems = []
+    if selection not in SELECTIONS:
+        problems.append(f'selection must be one of {", ".join(SELECTIONS)}, got {selection!r}')
+    if not (isinstance(lcb_z, (int, float)) and not isinstance(lcb_z, bool)
+            and math.isfinite(lcb_z) and lcb_z >= 0):
+        problems.append(f'lcb_z must be a finite number >= 0, got {lcb_z!r}')
     return problems
 
 

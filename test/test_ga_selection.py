@@ -1,0 +1,128 @@
+"""The GA's selection options (paper, pooled, lcb): what each compares, and what it buys."""
+
+import numpy as np
+import pytest
+
+from masl_ros.ga import ClanGA, natural_score_sd
+from masl_ros.gene_space import ConfigError, GAConfig
+from masl_ros.trial import AttemptResult, Outcome
+
+T_MAX_S = 10.0
+
+
+def config(**overrides):
+    values = {'lo': [0.0], 'hi': [1.0], 'mutable': [True], 'sigma0': [0.15],
+              'grandparent': [0.2], 'n_clans': 4, 'n_children': 10, 'n_repeats': 3,
+              'n_generations': 10, 't_max_s': T_MAX_S, 'seed': 0}
+    values.update(overrides)
+    return GAConfig(**values)
+
+
+def failure_probability(x):
+    """Return the cliff: faster with x, but failing more and more beyond x = 0.5."""
+    return np.clip((x - 0.5) / 0.5, 0.0, 1.0)
+
+
+def true_expected_time_s(x):
+    """Return the exact expected time (failure = t_max) of the cliff; optimum 2.0 s at 0.5."""
+    p = failure_probability(x)
+    return (1.0 - p) * (3.0 - 2.0 * x) + p * T_MAX_S
+
+
+def cliff(attempt):
+    """Evaluate one attempt of the cliff: like pressing harder, faster until it trips."""
+    x = attempt.genes[0]
+    rng = np.random.default_rng(attempt.seed)
+    if rng.uniform() < failure_probability(x):
+        return AttemptResult(Outcome.FORCE_LIMIT, time_s=0.1)
+    return AttemptResult(Outcome.SUCCESS, time_s=max(0.05, 3.0 - 2.0 * x + rng.normal(0, 0.3)))
+
+
+def run_to_end(ga, evaluate):
+    while not ga.done:
+        for attempt in ga.pending_attempts():
+            ga.tell(attempt.key, evaluate(attempt))
+    return ga
+
+
+def fixed_times(times_by_member):
+    def evaluate(attempt):
+        return AttemptResult(Outcome.SUCCESS, times_by_member[attempt.trial.member][attempt.repeat])
+    return evaluate
+
+
+def small(**overrides):
+    values = {'n_clans': 1, 'n_children': 2, 'n_repeats': 2, 'n_generations': 3}
+    values.update(overrides)
+    return config(**values)
+
+
+def test_pooled_parent_is_judged_on_every_attempt_it_had():
+    # The grandparent (member 0) is always best: it stays and accumulates R per generation.
+    ga = run_to_end(ClanGA(small(selection='pooled'), 'run'),
+                    fixed_times({0: [1.0, 1.2], 1: [2.0, 2.0], 2: [3.0, 3.0]}))
+    assert [h.clans[0].best_attempts for h in ga.history] == [2, 4, 6]
+    assert ga.history[-1].clans[0].best_mean_time_s == pytest.approx(1.1)
+
+
+def test_paper_selection_judges_the_parent_on_this_generation_only():
+    ga = run_to_end(ClanGA(small(), 'run'),
+                    fixed_times({0: [1.0, 1.2], 1: [2.0, 2.0], 2: [3.0, 3.0]}))
+    assert [h.clans[0].best_attempts for h in ga.history] == [2, 2, 2]
+
+
+def test_a_child_that_takes_over_starts_its_pool_afresh():
+    ga = run_to_end(ClanGA(small(selection='pooled', n_generations=1), 'run'),
+                    fixed_times({0: [3.0, 3.0], 1: [1.0, 1.0], 2: [2.0, 2.0]}))
+    assert ga.history[0].clans[0].child_took_over
+    assert ga.history[0].clans[0].best_attempts == 2
+
+
+def test_lcb_lets_a_child_take_over_only_when_clearly_better():
+    # In generation 1 the parent has 4 pooled attempts, the child 2 that are 0.1 s faster
+    # on average: within noise. The paper and pooled means take it; the bound (z = 2) not.
+    times = {0: [2.0, 2.4], 1: [1.9, 2.3], 2: [9.0, 9.0]}
+
+    def evaluate(attempt):
+        member = attempt.trial.member if attempt.trial.generation > 0 else \
+            {0: 0, 1: 2, 2: 2}[attempt.trial.member]
+        return AttemptResult(Outcome.SUCCESS, times[member][attempt.repeat])
+
+    took_over = {}
+    for selection in ('paper', 'pooled', 'lcb'):
+        ga = run_to_end(ClanGA(small(selection=selection, lcb_z=2.0, n_generations=2), 'run'),
+                        evaluate)
+        took_over[selection] = ga.history[1].clans[0].child_took_over
+    assert took_over == {'paper': True, 'pooled': True, 'lcb': False}
+
+
+def test_natural_score_sd_is_the_root_mean_within_member_variance():
+    scores = np.array([[[0.5, 0.7], [0.1, 0.1]]])
+    assert natural_score_sd(scores) == pytest.approx(np.sqrt((0.02 + 0.0) / 2))
+
+
+def test_on_a_cliff_the_lower_bound_with_common_offsets_delivers_a_truly_faster_answer():
+    # The winner's curse: the paper's protocol picks genes past the cliff that were lucky
+    # in 3 attempts. Mean true expected time over 12 seeds (grandparent 2.6 s, optimum 2.0 s).
+    def true_time_of_answer(**options):
+        return np.mean([true_expected_time_s(run_to_end(
+            ClanGA(config(seed=seed, **options), 'run'), cliff).best_genes[0])
+            for seed in range(12)])
+
+    paper = true_time_of_answer()
+    robust = true_time_of_answer(selection='lcb', lcb_z=2.0, common_offsets=True)
+    assert robust < paper - 1.0
+
+
+@pytest.mark.parametrize('options, words', [({'selection': 'best'}, 'selection must be one of'),
+                                            ({'lcb_z': -1.0}, 'lcb_z must be')])
+def test_selection_options_are_checked(options, words):
+    with pytest.raises(ConfigError, match=words):
+        config(**options)
+
+
+def test_a_paper_run_stores_the_config_it_stored_before_the_options():
+    assert 'selection' not in config().to_dict() and 'lcb_z' not in config().to_dict()
+    stored = config(selection='lcb', lcb_z=2.0).to_dict()
+    assert stored['selection'] == 'lcb' and stored['lcb_z'] == 2.0
+    assert GAConfig.from_dict(stored).selection == 'lcb'
