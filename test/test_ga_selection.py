@@ -47,7 +47,8 @@ def run_to_end(ga, evaluate):
 
 def fixed_times(times_by_member):
     def evaluate(attempt):
-        return AttemptResult(Outcome.SUCCESS, times_by_member[attempt.trial.member][attempt.repeat])
+        times_s = times_by_member[attempt.trial.member]
+        return AttemptResult(Outcome.SUCCESS, times_s[attempt.repeat])
     return evaluate
 
 
