@@ -57,7 +57,7 @@ def _clan_rng(run_seed, generation, clan):
 
 @dataclass(frozen=True, eq=False)
 class Trial:
-    """One gene sequence of a generation: the clan's parent (member 0) or a child."""
+    """One gene sequence of a generation: the clan's parent (member 0), a child, or verified."""
 
     trial_id: str
     generation: int
@@ -66,16 +66,14 @@ class Trial:
     genes: np.ndarray
     origin: str = PARENT
     note: str = ''
+    role: str = ''   # 'parent' (member 0) or 'child' when left empty; 'verify' for verification
 
     def __post_init__(self):
         genes = np.array(self.genes, dtype=float)
         genes.setflags(write=False)
         object.__setattr__(self, 'genes', genes)
-
-    @property
-    def role(self) -> str:
-        """Return ``'parent'`` or ``'child'``."""
-        return PARENT if self.member == 0 else CHILD
+        if not self.role:
+            object.__setattr__(self, 'role', PARENT if self.member == 0 else CHILD)
 
 
 @dataclass(frozen=True, eq=False)

@@ -6,31 +6,46 @@ messages; ``run`` drives it with one cell and a direct ``evaluate`` callable: th
 direct-core baseline of the benchmarks and the reference for resume semantics.
 """
 
+import dataclasses
 from dataclasses import dataclass
 import math
 import time
 
+import numpy as np
+
 from masl_ros.assist import Unassisted
 from masl_ros.dispatch import Dispatcher, ResultStatus
 from masl_ros.ga import ClanGA
+from masl_ros.verification import (candidate_set, is_verification_id, MODEL_BEST,
+                                   parse_verification_id, Verification)
 
 
-def run_config(config, strategy) -> dict:
-    """Return the JSON a run is stored and recognised by: GA parameters and assist strategy."""
-    return {'ga': config.to_dict(), 'assist': strategy.describe()}
+def run_config(config, strategy, verify=None) -> dict:
+    """
+    Return the JSON a run is stored and recognised by: GA parameters, assist, verification.
+
+    ``verify`` appears only when set, so a run without verification keeps its stored config.
+    """
+    stored = {'ga': config.to_dict(), 'assist': strategy.describe()}
+    if verify is not None:
+        stored['verify'] = dataclasses.asdict(verify)
+    return stored
 
 
-def resume_ga(store, run_id: str, config, strategy=None, task: str = '') -> tuple:
+def resume_ga(store, run_id: str, config, strategy=None, task: str = '',
+              verify=None) -> tuple:
     """
     Open (or re-open) a run in the store and rebuild its GA from what was committed.
 
-    Returns ``(ga, n_replayed)``. Raises RunConfigMismatch when ``run_id`` was stored with
-    another config, strategy or task.
+    Returns ``(ga, n_replayed)`` (GA attempts only; verification attempts are not the GA's).
+    Raises RunConfigMismatch when ``run_id`` was stored with another config, strategy,
+    verification or task.
     """
     strategy = strategy if strategy is not None else Unassisted()
-    store.open_run(run_id, run_config(config, strategy), task)
+    store.open_run(run_id, run_config(config, strategy, verify), task)
     ga = ClanGA(config, run_id, strategy, planned=store.load_plan(run_id))
-    return ga, ga.replay(store.attempts(run_id))
+    return ga, ga.replay(a for a in store.attempts(run_id)
+                         if not is_verification_id(a.key.trial_id))
 
 
 def check_result(result) -> None:
@@ -44,10 +59,16 @@ def check_result(result) -> None:
 
 @dataclass(frozen=True)
 class Handled:
-    """What became of a received result; ``summary`` is set when it completed a generation."""
+    """
+    What became of a received result.
+
+    ``summary`` is set when it completed a generation, ``verdict`` when it completed a
+    verification point.
+    """
 
     status: ResultStatus
     summary: object = None
+    verdict: object = None
 
 
 class Driver:
@@ -57,22 +78,59 @@ class Driver:
     Construction resumes ``run_id`` from ``store`` (nothing committed is re-run) and
     queues the open generation. Each counted result is committed before the GA is told;
     when it completes a generation the next one's plan is committed and queued.
+
+    With ``verify`` (a ``VerifySettings``) the run verifies its candidates at the
+    settings' points (``masl_ros.verification``) and ``answer`` is the last verdict's.
+    ``predict_scores(genes) -> scores`` (the model), when given, adds the model's best
+    predicted logged sequence to each verification set; with ``rank_by_model`` it also
+    ranks the verified candidates (the model as a denoiser).
     """
 
     def __init__(self, store, run_id: str, config, strategy=None, task: str = '',
-                 cell_ids=(), timeout_s: float = 60.0, clock=time.time):
+                 cell_ids=(), timeout_s: float = 60.0, clock=time.time, verify=None,
+                 predict_scores=None, rank_by_model: bool = False):
         self.store = store
         self.run_id = run_id
-        self.ga, self.replayed = resume_ga(store, run_id, config, strategy, task)
+        self.verify = verify
+        self._predict_scores = predict_scores
+        self._rank = predict_scores if rank_by_model else None
+        self.ga, self.replayed = resume_ga(store, run_id, config, strategy, task, verify)
         self.dispatcher = Dispatcher(cell_ids, timeout_s)
         self._clock = clock
         self._sent_at = {}
+        self.verifications = {}
+        self._points = verify.points(config.n_generations) if verify is not None else ()
+        self._resume_verifications()
         self._queue_generation()
 
     @property
     def done(self) -> bool:
-        """Tell whether the run is complete."""
-        return self.ga.done
+        """Tell whether the run is complete, its verification included."""
+        return self.ga.done and len(self.verifications) == len(self._points) and all(
+            v.done for v in self.verifications.values())
+
+    @property
+    def n_attempts(self) -> int:
+        """Return the run's budget in attempts: the GA's and the most verification can take."""
+        if self.verify is None:
+            return self.ga.config.n_attempts
+        candidates = self.ga.config.n_clans + 1 + (self._predict_scores is not None)
+        return self.ga.config.n_attempts + self.verify.n_attempts(
+            self.ga.config.n_generations, candidates)
+
+    @property
+    def verdict(self):
+        """Return the latest completed verdict, or None."""
+        done = [v.verdict for g, v in sorted(self.verifications.items()) if v.done]
+        return done[-1] if done else None
+
+    @property
+    def answer(self):
+        """Return the run's answer: the last verdict's, else (no verification) the GA's best."""
+        if self.verify is None:
+            return self.ga.best_genes
+        verdict = self.verdict
+        return verdict.answer_genes if verdict is not None else self.ga.config.grandparent.copy()
 
     def poll(self, now_s: float) -> list:
         """Return the sends (``dispatch.Send``) to publish now; ``now_s`` is monotonic seconds."""
@@ -96,8 +154,15 @@ class Driver:
             return Handled(receipt.status)
         attempt = receipt.attempt
         self.store.record(attempt, result, score, cell_id, self._sent_at.pop(attempt.key, None))
+        if is_verification_id(attempt.trial_id):
+            generation, _ = parse_verification_id(attempt.trial_id)
+            return Handled(receipt.status,
+                           verdict=self.verifications[generation].tell(attempt.key, result))
         summary = self.ga.tell(attempt.key, result)
         if summary is not None:
+            if summary.generation in self._points:
+                self.dispatcher.submit(
+                    self._start_verification(summary.generation).pending_attempts())
             self._queue_generation()
         return Handled(receipt.status, summary)
 
@@ -106,25 +171,82 @@ class Driver:
             self.store.save_plan(self.run_id, self.ga.plan)
             self.dispatcher.submit(self.ga.pending_attempts())
 
+    def _start_verification(self, generation, planned=None):
+        """Set up the point after ``generation``; commit its plan unless it was stored."""
+        verification = self._verification(generation, planned)
+        self.verifications[generation] = verification
+        if not planned:
+            self.store.save_plan(self.run_id, verification.trials)
+        return verification
+
+    def _verification(self, generation, planned):
+        config = self.ga.config
+        common = (self.run_id, generation, config.seed, self.verify, self.ga.scoring)
+        if planned:
+            return Verification(*common, stored_trials=planned, rank=self._rank)
+        parents = [clan.best_genes for clan in self.ga.history[generation].clans]
+        labels, genes = candidate_set(config.grandparent, parents, self._model_best())
+        return Verification(*common, labels=labels, genes=genes, rank=self._rank)
+
+    def _model_best(self) -> list:
+        """Return ``[(MODEL_BEST, genes)]``: the logged sequence the model rates best, or []."""
+        if self._predict_scores is None:
+            return []
+        logged = np.unique(np.array([t.genes for t in self.store.load_plan(self.run_id).values()
+                                     if not is_verification_id(t.trial_id)]), axis=0)
+        try:
+            scores = np.asarray(self._predict_scores(logged), dtype=float)
+        except Exception:  # no model, no model candidate: verification goes on without it
+            return []
+        if scores.shape != (len(logged),) or not np.all(np.isfinite(scores)):
+            return []
+        return [(MODEL_BEST, logged[int(np.argmax(scores))])]
+
+    def _resume_verifications(self):
+        """Rebuild the verification points the GA has reached, from the store."""
+        if self.verify is None:
+            return
+        planned = {}
+        for trial_id, trial in self.store.load_plan(self.run_id).items():
+            if is_verification_id(trial_id):
+                planned.setdefault(trial.generation, []).append(trial)
+        for generation in self._points:
+            if generation < len(self.ga.history):
+                self._start_verification(generation, planned.get(generation))
+        stored = [a for a in self.store.attempts(self.run_id)
+                  if is_verification_id(a.key.trial_id)]
+        for record in sorted(stored, key=lambda a: (parse_verification_id(a.key.trial_id),
+                                                    a.key.repeat)):
+            self.verifications[parse_verification_id(record.key.trial_id)[0]].tell(
+                record.key, record.result)
+        self.replayed += len(stored)
+        for verification in self.verifications.values():
+            self.dispatcher.submit(verification.pending_attempts())
+
 
 @dataclass(frozen=True)
 class RunOutcome:
-    """The finished (or stopped) GA, and how many attempts were replayed and evaluated."""
+    """The finished (or stopped) run, its GA, and the attempts replayed and evaluated."""
 
+    driver: Driver
     ga: ClanGA
     replayed: int
     evaluated: int
 
 
 def run(store, run_id: str, config, evaluate, strategy=None, task: str = '',
-        cell_id: str = 'direct', on_generation=None) -> RunOutcome:
+        cell_id: str = 'direct', on_generation=None, on_verdict=None,
+        **driver_options) -> RunOutcome:
     """
     Run (or resume) ``run_id`` to the end, calling ``evaluate(attempt) -> AttemptResult``.
 
     Each result is committed to ``store`` before the GA is told; ``on_generation`` is
-    called with each GenerationSummary completed by a new result.
+    called with each GenerationSummary and ``on_verdict`` with each Verdict completed by a
+    new result. ``driver_options`` go to :class:`Driver` (``verify``, ``predict_scores``,
+    ``rank_by_model``).
     """
-    driver = Driver(store, run_id, config, strategy, task, [cell_id], timeout_s=math.inf)
+    driver = Driver(store, run_id, config, strategy, task, [cell_id], timeout_s=math.inf,
+                    **driver_options)
     evaluated = 0
     while not driver.done:
         for send in driver.poll(time.monotonic()):
@@ -132,4 +254,6 @@ def run(store, run_id: str, config, evaluate, strategy=None, task: str = '',
             evaluated += 1
             if handled.summary is not None and on_generation is not None:
                 on_generation(handled.summary)
-    return RunOutcome(driver.ga, driver.replayed, evaluated)
+            if handled.verdict is not None and on_verdict is not None:
+                on_verdict(handled.verdict)
+    return RunOutcome(driver, driver.ga, driver.replayed, evaluated)

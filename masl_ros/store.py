@@ -210,9 +210,9 @@ class TrialStore:
         """Return every stored trial of ``run_id`` by trial id (``ClanGA``'s ``planned``)."""
         with self._lock:
             rows = self._db.execute(
-                'SELECT trial_id, generation, clan, member, origin, note, genes_json '
+                'SELECT trial_id, generation, clan, member, origin, note, genes_json, role '
                 'FROM trials WHERE run_id = ?', (run_id,)).fetchall()
-        return {r[0]: Trial(r[0], r[1], r[2], r[3], json.loads(r[6]), r[4], r[5])
+        return {r[0]: Trial(r[0], r[1], r[2], r[3], json.loads(r[6]), r[4], r[5], r[7])
                 for r in rows}
 
     def record(self, attempt: Attempt, result: AttemptResult, score: float,
@@ -278,10 +278,11 @@ class TrialStore:
 
 
 def _stored_attempt(row):
-    (run_id, trial_id, repeat, generation, clan, member, _role, origin, genes_json, seed,
+    (run_id, trial_id, repeat, generation, clan, member, role, origin, genes_json, seed,
      cell_id, outcome, _name, time_s, mean_force_n, peak_force_n, stages, detail, score,
      sent_at, received_at) = row
-    trial = Trial(trial_id, generation, clan, member, json.loads(genes_json), origin)
+    trial = Trial(trial_id, generation, clan, member, json.loads(genes_json), origin,
+                  role=role)
     result = AttemptResult(Outcome(outcome), time_s, mean_force_n, peak_force_n, stages, detail)
     return StoredAttempt(Attempt(run_id, trial, repeat, seed), result, score, cell_id,
                          sent_at, received_at)

@@ -2,12 +2,11 @@
 
 import numpy as np
 import pytest
+from synthetic_objectives import cliff, T_MAX_S, true_expected_time_s
 
 from masl_ros.ga import ClanGA, natural_score_sd
 from masl_ros.gene_space import ConfigError, GAConfig
 from masl_ros.trial import AttemptResult, Outcome
-
-T_MAX_S = 10.0
 
 
 def config(**overrides):
@@ -16,26 +15,6 @@ def config(**overrides):
               'n_generations': 10, 't_max_s': T_MAX_S, 'seed': 0}
     values.update(overrides)
     return GAConfig(**values)
-
-
-def failure_probability(x):
-    """Return the cliff: faster with x, but failing more and more beyond x = 0.5."""
-    return np.clip((x - 0.5) / 0.5, 0.0, 1.0)
-
-
-def true_expected_time_s(x):
-    """Return the exact expected time (failure = t_max) of the cliff; optimum 2.0 s at 0.5."""
-    p = failure_probability(x)
-    return (1.0 - p) * (3.0 - 2.0 * x) + p * T_MAX_S
-
-
-def cliff(attempt):
-    """Evaluate one attempt of the cliff: like pressing harder, faster until it trips."""
-    x = attempt.genes[0]
-    rng = np.random.default_rng(attempt.seed)
-    if rng.uniform() < failure_probability(x):
-        return AttemptResult(Outcome.FORCE_LIMIT, time_s=0.1)
-    return AttemptResult(Outcome.SUCCESS, time_s=max(0.05, 3.0 - 2.0 * x + rng.normal(0, 0.3)))
 
 
 def run_to_end(ga, evaluate):
