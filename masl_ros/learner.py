@@ -10,12 +10,21 @@ import numpy as np
 from masl_ros.dataset import group_repeats, TrainingSet
 from masl_ros.model import check_genes, PerformanceModel
 from masl_ros.quality import assess_quality, ModelQuality
-from masl_ros.scoring import Scoring
+from masl_ros.scoring import clip_scores, Scoring
 from masl_ros.trial import AttemptResult
 
 EVERY_N_SEQUENCES = 'every_n_sequences'
 EVERY_GENERATION = 'every_generation'
 REFIT_POLICIES = (EVERY_N_SEQUENCES, EVERY_GENERATION)
+
+
+def predicted_scores(model) -> Callable[[np.ndarray], np.ndarray]:
+    """
+    Return the model's score predictions held in Eq. (3)'s range [0, 1].
+
+    The network extrapolates past the data (answers of 1.85 were seen); a score cannot.
+    """
+    return lambda genes: clip_scores(model.predict(genes))
 
 
 class NotTrained(RuntimeError):
@@ -176,7 +185,8 @@ class Learner:
     def predict(self, candidates, run_id: str = '', min_attempts: int = 0,
                 timeout_s: float = 5.0) -> np.ndarray:
         """Predict the score of each candidate gene sequence (rows); see ``fit_covering``."""
-        return self._fit_for(run_id, min_attempts, timeout_s).model.predict(candidates)
+        fit = self._fit_for(run_id, min_attempts, timeout_s)
+        return predicted_scores(fit.model)(candidates)
 
     def quality(self, reference=None, grid_step: float = 0.1, half_width: int = 1,
                 run_id: str = '', min_attempts: int = 0,
@@ -190,5 +200,6 @@ class Learner:
         fit = self._fit_for(run_id, min_attempts, timeout_s)
         if reference is None or len(reference) == 0:
             reference = fit.data.genes[int(np.argmax(fit.data.mean))]
-        return assess_quality(fit.model.predict, fit.data, self.lo, self.hi, self.mutable,
-                              reference, grid_step=grid_step, half_width=half_width)
+        return assess_quality(predicted_scores(fit.model), fit.data, self.lo, self.hi,
+                              self.mutable, reference, grid_step=grid_step,
+                              half_width=half_width)

@@ -7,6 +7,13 @@ import numpy as np
 
 from masl_ros.trial import AttemptResult, Outcome
 
+SCORE_MIN, SCORE_MAX = 0.0, 1.0   # the range Eq. (3) is clipped to
+
+
+def clip_scores(scores) -> np.ndarray:
+    """Hold scores (e.g. a model's predictions of Eq. 3) inside Eq. (3)'s range."""
+    return np.clip(np.asarray(scores, dtype=float), SCORE_MIN, SCORE_MAX)
+
 
 def _is_real(value) -> bool:
     return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
@@ -62,4 +69,4 @@ class Scoring:
         # Eq. (3)
         raw = (self.beta * (1.0 - time_s / self.t_max_s)
                + (1.0 - self.beta) * (1.0 - mean_force_n / self.f_max_n))
-        return np.where(succeeded, np.clip(raw, 0.0, 1.0), 0.0)
+        return np.where(succeeded, clip_scores(raw), SCORE_MIN)

@@ -211,3 +211,17 @@ def test_the_same_attempts_in_another_arrival_order_give_the_same_model():
         predictions.append(learner.predict([genes(9), genes(10)], run_id='run',
                                            min_attempts=12))
     np.testing.assert_array_equal(predictions[0], predictions[1])
+
+
+def test_predictions_far_outside_the_data_stay_inside_the_score_range():
+    learner = make_learner(min_sequences=3)
+    for i in range(6):   # the score falls from 0.98 to 0.03 as element 1 goes 0 -> 5
+        learner.add(key(i), genes(i), success(0.2 + 1.9 * i))
+    learner.refit()
+    corners = np.array([[1.0, a, b, c] for a in (0.0, 10.0) for b in (0.5, 1.5)
+                        for c in (2.0, 6.0)])
+    raw = learner.fit.model.predict(corners)
+    assert np.any((raw < 0.0) | (raw > 1.0))   # the network itself extrapolates past them
+    scores = learner.predict(corners)
+    assert np.all((scores >= 0.0) & (scores <= 1.0))
+    np.testing.assert_allclose(scores, np.clip(raw, 0.0, 1.0))
