@@ -1,0 +1,364 @@
+"""
+Issue 8's study: the answer a run delivers, measured on held-out start offsets, per arm.
+
+Each run is the in-process core (``masl_ros.runner.run`` on one ``Cell``; assisted arms fit
+the paper's MLP in process on the run's committed attempts, as the model node does for a
+run-pinned request), resumable from its own trial store. After the run, the answer at each
+verification point and the GA's own best are measured on the held-out bank
+(``masl_ros.validation``, failure = t_max) with the paired difference to the grandparent.
+
+    .venv/bin/python tools/study_answers.py run --study valve_body --arms paper robust \
+        --seeds 1 2 3 4 5 --work /tmp/answers --jobs 2
+    .venv/bin/python tools/study_answers.py report --study valve_body --work /tmp/answers \
+        --out docs/study_answers
+"""
+
+import argparse
+import dataclasses
+import json
+import math
+import multiprocessing
+import os
+import sys
+import time
+
+import numpy as np
+
+from masl_ros.assist import ModelRanked, QualityGated, Unassisted
+from masl_ros.dataset import group_repeats
+from masl_ros.gene_space import GAConfig
+from masl_ros.learner import predicted_scores
+from masl_ros.model import PerformanceModel
+from masl_ros.quality import assess_quality
+from masl_ros.runner import run
+from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
+from masl_ros.validation import held_out_seeds, paired_difference, summarize
+from masl_ros.verification import VerifySettings
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_study_direct import ga_config, study_parameters  # noqa: E402,I100,I201,I202
+
+TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# The studies: a parameter file, the verification schedule and the model's hidden layer.
+STUDIES = {
+    # 4 clans x 11 x 5 repeats x 18 generations = 3960 GA attempts; verification after
+    # generations 5, 11, 17 (<= 6 candidates x 20) keeps every run <= 4400 attempts.
+    'valve_body': {'params': 'params/valve_body.yaml', 'n_generations': 18,
+                   'verify': VerifySettings(repeats=20, every=6), 'hidden': (20,)},
+    # 1 clan x 11 x 3 repeats x 12 generations = 396 (the paper's Table II protocol); then
+    # verification after generations 3, 7, 11 (<= 3 candidates x 20).
+    'puzzle_2param': {'params': 'params/pentagon_puzzle_2param.yaml', 'n_generations': 12,
+                      'verify': VerifySettings(repeats=20, every=4), 'hidden': (10,)},
+}
+# The arms: GA options on top of the study file; assistance; the score's weights.
+ARMS = {
+    'paper': {},
+    'robust': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True},
+    'robust_model_ranked': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
+                            'assist': 'model_ranked'},
+    'robust_quality_gated': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
+                             'assist': 'quality_gated'},
+    'paper_model_ranked': {'assist': 'model_ranked'},
+    # "quickly and gently": 1 N of mean force is worth 0.125 s (beta 0.8, f_max 20 N).
+    'robust_gentle': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
+                      'beta': 0.8, 'f_max_n': 20.0},
+    'paper_gentle': {'beta': 0.8, 'f_max_n': 20.0},
+}
+HELD_OUT_ROOT = 0
+
+
+class InProcessModel:
+    """The model node's run-pinned answers, in process: an MLP fitted on the run's attempts."""
+
+    def __init__(self, store, run_id, config, hidden):
+        self.store, self.run_id, self.config, self.hidden = store, run_id, config, hidden
+        self._fit = None
+        self._fitted_on = -1
+
+    def _model(self):
+        data = self.store.dataset(run_id=self.run_id)
+        if len(data.score) != self._fitted_on:
+            order = np.lexsort((data.repeat, data.trial_id))   # key order, as the node
+            training = group_repeats(data.genes[order], data.score[order])
+            model = PerformanceModel(self.config.lo, self.config.hi, self.hidden, 5000,
+                                     random_state=0).fit(training.genes, training.mean)
+            self._fit, self._fitted_on = (model, training), len(data.score)
+        return self._fit
+
+    def predict_scores(self, candidates):
+        """Predict Eq. (3) scores (clipped to [0, 1]) for the candidates."""
+        return predicted_scores(self._model()[0])(candidates)
+
+    def quality(self):
+        """Return Q (Eqs. 4-11) of the current fit through the best mean logged sequence."""
+        model, training = self._model()
+        c = self.config
+        reference = training.genes[int(np.argmax(training.mean))]   # GetQuality's default
+        return assess_quality(predicted_scores(model), training, c.lo, c.hi, c.mutable,
+                              reference)
+
+
+def arm_setup(study, arm, seed):
+    """Return (config, assist name, params) of one run."""
+    spec = STUDIES[study]
+    options = dict(ARMS[arm])
+    assist = options.pop('assist', 'none')
+    params = study_parameters(os.path.join(TOP, spec['params']))
+    params = {**params, 'assist': 'none', 'n_generations': spec['n_generations']}
+    config = GAConfig.from_dict({**ga_config(params, seed).to_dict(), **options})
+    return config, assist, params
+
+
+def run_one(job):
+    """Run (or resume) one arm and seed; write its JSON; return the path."""
+    study, arm, seed, work = job
+    spec = STUDIES[study]
+    config, assist, params = arm_setup(study, arm, seed)
+    run_id = f'{study}_{arm}_s{seed}'
+    path = os.path.join(work, f'{run_id}.json')
+    if os.path.exists(path):
+        return path
+    cell = Cell(params.get('task', 'valve_body'))
+    started = time.monotonic()
+    with TrialStore(os.path.join(work, f'{run_id}.db'), synchronous='NORMAL') as store:
+        model = InProcessModel(store, run_id, config, spec['hidden'])
+        strategy, predict = Unassisted(), None
+        if assist == 'model_ranked':
+            strategy, predict = ModelRanked(model.predict_scores), model.predict_scores
+        elif assist == 'quality_gated':
+            strategy = QualityGated(model.predict_scores, lambda: model.quality().quality)
+            predict = model.predict_scores
+        outcome = run(store, run_id, config,
+                      lambda attempt: cell.run_attempt(attempt.genes, attempt.seed),
+                      strategy=strategy, task=params.get('task', 'valve_body'),
+                      verify=spec['verify'], predict_scores=predict)
+        record = run_record(store, run_id, outcome, config, assist, study, arm, seed)
+        quality = model.quality()   # of the model fitted on the whole run (all arms)
+        record['final_quality'] = {name: getattr(quality, name) for name in (
+            'fitness', 'horizontal_score', 'frequency_score', 'quality', 'fit_error',
+            'natural_variance', 'potential_improvement', 'smoothness_error', 'n_sequences')}
+    cell.close()
+    record['wall_s'] = time.monotonic() - started
+    with open(path, 'w') as f:
+        json.dump(record, f, indent=1)
+    return path
+
+
+def run_record(store, run_id, outcome, config, assist, study, arm, seed):
+    """Return the run's learning curve, verdicts and attempt counts as plain values."""
+    driver = outcome.driver
+    attempts = store.attempts(run_id)
+    generation_of_verdict = dict(driver.verifications)
+    # Attempts committed by the end of each generation and verification point, in order.
+    ga_per_generation = config.n_clans * (config.n_children + 1) * config.n_repeats
+    verify_counts = {g: len(v.trials) * v.settings.repeats
+                     for g, v in generation_of_verdict.items()}
+    used = 0
+    points = []
+    for generation in range(config.n_generations):
+        used += ga_per_generation
+        if generation in verify_counts:
+            used += verify_counts[generation]
+            points.append({'generation': generation, 'attempts': used,
+                           'verdict': generation_of_verdict[generation].verdict.to_dict()})
+    return {
+        'study': study, 'arm': arm, 'seed': seed, 'run_id': run_id, 'assist': assist,
+        'config': config.to_dict(), 'n_attempts': len(attempts),
+        'outcomes': {name: sum(a.result.outcome.name == name for a in attempts)
+                     for name in ('SUCCESS', 'TIMEOUT', 'FORCE_LIMIT', 'SEARCH_EXHAUSTED',
+                                  'INVALID_PARAMETERS', 'ERROR')},
+        'ga_curve': [{'generation': s.generation,
+                      'attempts': (s.generation + 1) * ga_per_generation,
+                      'best_clan_time_s': s.best_clan.best_mean_time_s,
+                      'best_clan_score': s.best_clan.best_mean_score,
+                      'best_clan_attempts': s.best_clan.best_attempts}
+                     for s in outcome.ga.history],
+        'ga_best_genes': outcome.ga.best_genes.tolist(),
+        'answer_genes': driver.answer.tolist(),
+        'verification_points': points,
+        'model_notes': sorted({t.note for t in store.load_plan(run_id).values() if t.note}),
+    }
+
+
+def held_out(work, study, records, n_seeds):
+    """Validate every distinct answer of the records on the held-out bank; cache by genes."""
+    cache_path = os.path.join(work, f'{study}_held_out_{n_seeds}.json')
+    cache = json.load(open(cache_path)) if os.path.exists(cache_path) else {}
+    params = study_parameters(os.path.join(TOP, STUDIES[study]['params']))
+    seeds = held_out_seeds(n_seeds, root=HELD_OUT_ROOT)
+    wanted = {json.dumps(r['config']['grandparent']) for r in records}
+    for r in records:
+        wanted.add(json.dumps(r['ga_best_genes']))
+        for point in r['verification_points']:
+            wanted.add(json.dumps(point['verdict']['candidates'][point['verdict']['answer']]
+                                  ['genes']))
+    todo = sorted(wanted - set(cache))
+    if todo:
+        cell = Cell(params.get('task', 'valve_body'))
+        for key in todo:
+            genes = json.loads(key)
+            results = [cell.run_attempt(genes, int(s)) for s in seeds]
+            cache[key] = [dataclasses.asdict(r) | {'outcome': int(r.outcome)} for r in results]
+            with open(cache_path, 'w') as f:
+                json.dump(cache, f)
+        cell.close()
+    return cache
+
+
+def _validation(cache, genes, scoring):
+    from masl_ros.trial import AttemptResult, Outcome
+    results = [AttemptResult(**{**r, 'outcome': Outcome(r['outcome'])})
+               for r in cache[json.dumps(list(genes))]]
+    v = summarize(genes, results, scoring)
+    return v, float(np.mean([r.peak_force_n for r in results]))
+
+
+def report(work, study, out, n_seeds, arms):
+    """Tabulate held-out numbers per arm and seed; write summary.json and a figure."""
+    records = []
+    for arm in arms:
+        for name in sorted(os.listdir(work)):
+            if name.startswith(f'{study}_{arm}_s') and name.endswith('.json'):
+                records.append(json.load(open(os.path.join(work, name))))
+    cache = held_out(work, study, records, n_seeds)
+    os.makedirs(out, exist_ok=True)
+    summary = {'study': study, 'held_out_seeds': n_seeds, 'held_out_root': HELD_OUT_ROOT,
+               'runs': []}
+    for r in records:
+        config = GAConfig.from_dict(r['config'])
+        scoring = config.scoring
+        grandparent, _ = _validation(cache, r['config']['grandparent'], scoring)
+
+        def measure(genes):
+            v, peak = _validation(cache, genes, scoring)
+            diff, se = paired_difference(v, grandparent)
+            return {'expected_time_s': v.expected_time_s, 'time_se_s': v.time_se_s,
+                    'success_rate': v.success_rate, 'mean_force_n': v.mean_force_n,
+                    'peak_force_n': peak, 'mean_score': v.mean_score,
+                    'minus_grandparent_s': diff, 'minus_grandparent_se_s': se,
+                    'outcomes': v.outcome_counts}
+
+        entry = {k: r[k] for k in ('arm', 'seed', 'run_id', 'n_attempts', 'outcomes')}
+        entry['grandparent'] = measure(r['config']['grandparent'])
+        entry['answer'] = measure(r['answer_genes'])
+        entry['answer_genes'] = r['answer_genes']
+        entry['ga_best'] = measure(r['ga_best_genes'])
+        entry['ga_best_genes'] = r['ga_best_genes']
+        entry['ga_self_estimate_s'] = r['ga_curve'][-1]['best_clan_time_s']
+        entry['curve'] = [{'attempts': p['attempts'], 'generation': p['generation'],
+                           'answer': p['verdict']['candidates'][p['verdict']['answer']]['label'],
+                           'reason': p['verdict']['reason'],
+                           'held_out': measure(p['verdict']['candidates']
+                                               [p['verdict']['answer']]['genes'])}
+                          for p in r['verification_points']]
+        entry['ga_curve'] = r['ga_curve']
+        summary['runs'].append(entry)
+    with open(os.path.join(out, f'{study}_summary.json'), 'w') as f:
+        json.dump(summary, f, indent=1)
+    print_tables(summary, arms)
+    plot(summary, arms, os.path.join(out, f'{study}.png'))
+    return summary
+
+
+def _se(values):
+    values = np.asarray(values, dtype=float)
+    return float(values.std(ddof=1) / math.sqrt(len(values))) if len(values) > 1 else math.nan
+
+
+def print_tables(summary, arms):
+    """Print the per-arm table (markdown) of the held-out answer and the GA's own best."""
+    runs = summary['runs']
+    if not runs:
+        return
+    gp = runs[0]['grandparent']
+    print(f"grandparent held out ({summary['held_out_seeds']} offsets): "
+          f"{gp['expected_time_s']:.3f} +- {gp['time_se_s']:.3f} s, success "
+          f"{gp['success_rate']:.0%}, mean force {gp['mean_force_n']:.2f} N, peak "
+          f"{gp['peak_force_n']:.1f} N")
+    print('| arm | answer held-out time, per seed (s) | mean | success | mean / peak force (N) '
+          '| minus grandparent per seed (s) | worse / better by 2 SE | <= half grandparent '
+          '| GA best held out, mean | GA self-estimate, mean |')
+    print('|---|---|---:|---:|---:|---|:---:|:---:|---:|---:|')
+    for arm in arms:
+        rs = sorted([r for r in runs if r['arm'] == arm], key=lambda r: r['seed'])
+        if not rs:
+            continue
+        a = [r['answer'] for r in rs]
+        times = [x['expected_time_s'] for x in a]
+        diffs = [(x['minus_grandparent_s'], x['minus_grandparent_se_s']) for x in a]
+        worse = sum(d > 2 * se for d, se in diffs)
+        better = sum(d < -2 * se for d, se in diffs)
+        half = sum(x['expected_time_s'] <= 0.5 * r['grandparent']['expected_time_s']
+                   and x['success_rate'] >= r['grandparent']['success_rate']
+                   for x, r in zip(a, rs))
+        print(f"| {arm} | {', '.join(f'{t:.2f}' for t in times)} | {np.mean(times):.2f} "
+              f"+- {_se(times):.2f} | {np.mean([x['success_rate'] for x in a]):.0%} | "
+              f"{np.mean([x['mean_force_n'] for x in a]):.2f} / "
+              f"{np.mean([x['peak_force_n'] for x in a]):.1f} | "
+              f"{', '.join(f'{d:+.2f} ({se:.2f})' for d, se in diffs)} | {worse} / {better} | "
+              f'{half}/{len(rs)} | '
+              f"{np.mean([r['ga_best']['expected_time_s'] for r in rs]):.2f} | "
+              f"{np.mean([r['ga_self_estimate_s'] for r in rs]):.3f} |")
+
+
+def plot(summary, arms, path):
+    """Held-out time of the current answer against attempts, GA self-estimate beside it."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    runs = summary['runs']
+    if not runs:
+        return
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for i, arm in enumerate(arms):
+        rs = [r for r in runs if r['arm'] == arm]
+        if not rs:
+            continue
+        colour = f'C{i}'
+        xs = [p['attempts'] for p in rs[0]['curve']]
+        ys = np.array([[p['held_out']['expected_time_s'] for p in r['curve']] for r in rs])
+        ax.errorbar(xs, ys.mean(axis=0), yerr=ys.std(axis=0, ddof=1) / np.sqrt(len(rs))
+                    if len(rs) > 1 else None, color=colour, marker='o', capsize=3,
+                    label=f'{arm}: answer, held out')
+        gx = [g['attempts'] for g in rs[0]['ga_curve']]
+        gy = np.array([[g['best_clan_time_s'] for g in r['ga_curve']] for r in rs])
+        ax.plot(gx, gy.mean(axis=0), color=colour, linestyle=':', label=f'{arm}: GA self-estimate')
+    ax.axhline(runs[0]['grandparent']['expected_time_s'], color='k', linestyle='--',
+               label='grandparent, held out')
+    ax.set_xlabel('attempts (search + verification)')
+    ax.set_ylabel('expected time (s), failure = t_max')
+    ax.set_title(f"{summary['study']}: the delivered answer on {summary['held_out_seeds']} "
+                 'held-out offsets (mean +- SE over seeds)')
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    """Run or report the study."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('command', choices=('run', 'report'))
+    parser.add_argument('--study', choices=sorted(STUDIES), required=True)
+    parser.add_argument('--arms', nargs='+', default=['paper', 'robust'],
+                        choices=sorted(ARMS))
+    parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3, 4, 5])
+    parser.add_argument('--work', required=True, help="folder of the runs' stores and JSON")
+    parser.add_argument('--jobs', type=int, default=2)
+    parser.add_argument('--held-out', type=int, default=100)
+    parser.add_argument('--out', default='docs/study_answers')
+    args = parser.parse_args(argv)
+    os.makedirs(args.work, exist_ok=True)
+    if args.command == 'run':
+        jobs = [(args.study, arm, seed, args.work) for seed in args.seeds for arm in args.arms]
+        with multiprocessing.get_context('spawn').Pool(args.jobs, maxtasksperchild=1) as pool:
+            for path in pool.imap_unordered(run_one, jobs):
+                print(f'done {path}', flush=True)
+    else:
+        report(args.work, args.study, args.out, args.held_out, args.arms)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
