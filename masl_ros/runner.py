@@ -156,8 +156,10 @@ class Driver:
         self.store.record(attempt, result, score, cell_id, self._sent_at.pop(attempt.key, None))
         if is_verification_id(attempt.trial_id):
             generation, _ = parse_verification_id(attempt.trial_id)
-            return Handled(receipt.status,
-                           verdict=self.verifications[generation].tell(attempt.key, result))
+            verdict = self.verifications[generation].tell(attempt.key, result)
+            if verdict is not None:
+                self.store.save_verdict(self.run_id, generation, verdict.to_dict())
+            return Handled(receipt.status, verdict=verdict)
         summary = self.ga.tell(attempt.key, result)
         if summary is not None:
             if summary.generation in self._points:
@@ -220,7 +222,9 @@ class Driver:
             self.verifications[parse_verification_id(record.key.trial_id)[0]].tell(
                 record.key, record.result)
         self.replayed += len(stored)
-        for verification in self.verifications.values():
+        for generation, verification in self.verifications.items():
+            if verification.done:   # committed again in case the kill came before it was
+                self.store.save_verdict(self.run_id, generation, verification.verdict.to_dict())
             self.dispatcher.submit(verification.pending_attempts())
 
 

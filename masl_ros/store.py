@@ -61,6 +61,12 @@ CREATE TABLE IF NOT EXISTS attempts (
     PRIMARY KEY (run_id, trial_id, repeat)
 );
 CREATE INDEX IF NOT EXISTS attempts_by_generation ON attempts (run_id, generation);
+CREATE TABLE IF NOT EXISTS verdicts (
+    run_id       TEXT NOT NULL REFERENCES runs (run_id),
+    generation   INTEGER NOT NULL,
+    verdict_json TEXT NOT NULL,
+    PRIMARY KEY (run_id, generation)
+);
 """
 _ATTEMPT_COLUMNS = ('run_id, trial_id, repeat, generation, clan, member, role, origin, '
                     'genes_json, seed, cell_id, outcome, outcome_name, time_s, mean_force_n, '
@@ -234,6 +240,19 @@ class TrialStore:
                 f'INSERT OR IGNORE INTO attempts ({_ATTEMPT_COLUMNS}) '
                 f'VALUES ({", ".join("?" * len(row))})', row)
             return cursor.rowcount == 1
+
+    def save_verdict(self, run_id: str, generation: int, verdict: dict) -> None:
+        """Commit a verification point's verdict (``Verdict.to_dict``); it never changes."""
+        with self._lock, self._db:
+            self._db.execute('INSERT OR IGNORE INTO verdicts VALUES (?, ?, ?)',
+                             (run_id, generation, json.dumps(verdict, allow_nan=False)))
+
+    def verdicts(self, run_id: str) -> list:
+        """Return the stored verdicts of ``run_id`` in generation order (plain values)."""
+        with self._lock:
+            rows = self._db.execute('SELECT verdict_json FROM verdicts WHERE run_id = ? '
+                                    'ORDER BY generation', (run_id,)).fetchall()
+        return [json.loads(r[0]) for r in rows]
 
     def count(self, run_id: str) -> int:
         """Count the committed attempts of ``run_id``."""

@@ -143,6 +143,8 @@ def test_a_run_killed_before_or_during_verification_resumes_to_the_identical_ver
     resumed = run(store, 'cut', CLIFF, second, verify=SETTINGS)
     assert len(second.keys) == len(store.attempts('whole')) - crash_after
     assert resumed.driver.verdict.to_dict() == reference.to_dict()
+    assert store.verdicts('cut') == store.verdicts('whole')
+    assert store.verdicts('cut')[-1] == reference.to_dict()
 
 
 def test_a_resume_with_other_verification_settings_is_refused(store):
