@@ -12,7 +12,8 @@ from masl_ros.nodes.model import Model
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
 SMALL_RUN = {'n_clans': 1, 'n_children': 3, 'n_repeats': 2, 'n_generations': 3,
-             'warmup_generations': 1, 'candidate_pool': 50, 'model_timeout_s': 5.0}
+             'warmup_generations': 1, 'candidate_pool': 50, 'model_timeout_s': 5.0,
+             'verify_repeats': 0}
 
 
 def run_assisted(in_process, tmp_path, assist, with_model, cells=1):

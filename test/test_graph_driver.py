@@ -10,18 +10,20 @@ import numpy as np
 import pytest
 from rcl_interfaces.msg import Log
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Float64MultiArray
 
 from graph_helpers import Inbox, wait_for_subscriber
 from masl_interfaces.msg import TrialResult
 from masl_ros.gene_space import GAConfig
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
-from masl_ros.nodes.ga_driver import GaDriver
+from masl_ros.nodes.ga_driver import GaDriver, LATCHED
 from masl_ros.nodes.graph import local_ros_environment, ProcessGraph, wait_until
 from masl_ros.nodes.parameters import ParameterError
 from masl_ros.runner import resume_ga, run
 from masl_ros.sim.cell import Cell
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.verification import VerifySettings
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
@@ -31,7 +33,7 @@ TASK = 'valve_body'
 def small_run(**sizes) -> dict:
     """Return ga_driver overrides of a reduced valve-body run (study genes, small counts)."""
     return {'n_clans': 2, 'n_children': 5, 'n_repeats': 2, 'n_generations': 5, 'seed': 1,
-            **sizes}
+            'verify_repeats': 0, **sizes}
 
 
 def ga_config(overrides: dict) -> GAConfig:
@@ -118,6 +120,42 @@ def test_a_driver_killed_mid_run_resumes_to_the_uninterrupted_result(processes, 
         cell.close()
     np.testing.assert_array_equal(ga.parents, reference.parents)
     assert [s.to_dict() for s in ga.history] == [s.to_dict() for s in reference.history]
+
+
+def test_a_driver_killed_during_verification_resumes_to_the_same_verdict_and_answer(
+        processes, in_process, tmp_path):
+    processes.start('cell_1', 'controller', namespace='/cell_1')
+    overrides = small_run(n_children=3, n_generations=2, seed=5, verify_repeats=4)
+    config = ga_config(overrides)
+    verify = VerifySettings(repeats=4)
+    store_path = str(tmp_path / 'trials.db')
+    parameters = {'run_id': 'verified', 'store_path': store_path, 'exit_when_done': True,
+                  **overrides}
+    processes.start('driver', 'ga_driver', parameters=parameters)
+    wait_until(lambda: len(committed(store_path, 'verified')) >= config.n_attempts + 3,
+               180.0, 'the verification under way')
+    processes.stop('driver', signal.SIGKILL)
+    probe = in_process.plain_node('probe')
+    answers = Inbox(probe, Float64MultiArray, '/best_genes', LATCHED)
+    resumed = processes.start('driver_resumed', 'ga_driver', parameters=parameters)
+    wait_until(lambda: resumed.poll() is not None, 180.0, 'the resumed driver to exit')
+    assert resumed.returncode == 0, open(processes.log_path('driver_resumed')).read()
+
+    cell = Cell(task=TASK)
+    try:
+        with TrialStore(tmp_path / 'reference.db') as reference_store:
+            reference = run(reference_store, 'verified', config,
+                            lambda attempt: cell.run_attempt(attempt.genes, attempt.seed),
+                            task=TASK, verify=verify).driver
+    finally:
+        cell.close()
+    with TrialStore(store_path) as store:
+        assert store.verdicts('verified') == [reference.verdict.to_dict()]
+        roles = {a.attempt.trial.role for a in store.attempts('verified')}
+    assert roles == {'parent', 'child', 'verify'}
+    np.testing.assert_array_equal(answers.wait_for(1)[-1].data, reference.answer)
+    log = open(processes.log_path('driver_resumed')).read()
+    assert 'verification after generation 2: ' in log and 'complete: answer' in log
 
 
 @pytest.fixture

@@ -16,7 +16,8 @@ def test_a_killed_cells_attempts_go_to_the_other_and_the_run_completes(
         processes.start(name, 'controller', namespace=name)
     driver = in_process.add(GaDriver, parameters={
         'store_path': str(tmp_path / 'trials.db'), 'run_id': 'failover', 'n_clans': 1,
-        'n_children': 5, 'n_repeats': 2, 'n_generations': 3, 'attempt_timeout_s': 3.0})
+        'n_children': 5, 'n_repeats': 2, 'n_generations': 3, 'attempt_timeout_s': 3.0,
+        'verify_repeats': 0})
     wait_until(lambda: driver.driver.dispatcher.cells.keys() == {'cell_1', 'cell_2'}, 60.0,
                'both cells to join')
     wait_until(lambda: any(a.cell_id == 'cell_2' for a in driver.store.attempts('failover')),

@@ -10,7 +10,7 @@ from std_msgs.msg import Float64MultiArray
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
 from masl_ros.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.ga import AttemptKey
-from masl_ros.gene_space import ConfigError, GAConfig
+from masl_ros.gene_space import ConfigError, GAConfig, SELECTIONS
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
@@ -20,6 +20,7 @@ from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
 from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.verification import VerifySettings
 
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 AUTO = 'auto'
@@ -46,6 +47,21 @@ PARAMETERS = (
     ParamSpec('f_max_n', 50.0, 'Mean force that scores 0, Eq. (3), N.', 1e-3, 1e4),
     ParamSpec('seed', 0, 'Seed of every random draw of the run.', minimum=0, maximum=2**31 - 1),
     ParamSpec('common_offsets', False, 'All members of a clan-generation get the same offsets.'),
+    ParamSpec('selection', 'paper', "How a clan's winner is chosen: this generation's means "
+              "(paper), a parent's pooled attempts (pooled), or pooled lower bounds (lcb).",
+              choices=SELECTIONS),
+    ParamSpec('lcb_z', 1.0, 'lcb: standard errors below the mean a member is ranked at.',
+              0.0, 10.0),
+    ParamSpec('verify_repeats', 20, 'Attempts per candidate at each verification point on '
+              'fresh common offsets (0: no verification; the answer is the GA best).',
+              minimum=0, maximum=10000),
+    ParamSpec('verify_every', 0, 'Verify also after every this many generations (0: only '
+              'after the last).', minimum=0, maximum=100000),
+    ParamSpec('verify_alpha', 0.05, 'One-sided paired test level an answer must beat the '
+              'grandparent at (Bonferroni over the candidates).', 1e-6, 0.5),
+    ParamSpec('verify_rank', 'verified', 'Rank the verified candidates by their verified '
+              'means, or by the model (a denoiser; still verified).',
+              choices=('verified', 'model')),
     ParamSpec('attempt_timeout_s', 60.0, 'Send an attempt again after this long without '
               'a result, wall s.', 0.1, 86400.0),
     ParamSpec('dispatch_period_s', 0.02, 'How often free cells are given work, s.', 0.001, 10.0),
@@ -67,7 +83,7 @@ PARAMETERS = (
 # Parameters that are GAConfig fields of the same name (the bounds are gene_lo, gene_hi).
 GA_PARAMETERS = ('mutable', 'sigma0', 'grandparent', 'n_clans', 'n_children', 'n_repeats',
                  'n_generations', 'lambda_s', 'lambda_f', 'beta', 't_max_s', 'f_max_n', 'seed',
-                 'common_offsets')
+                 'common_offsets', 'selection', 'lcb_z')
 
 
 class GaDriver(Node):
@@ -87,7 +103,10 @@ class GaDriver(Node):
         self.store = TrialStore(p['store_path'])
         try:
             self.driver = Driver(self.store, p['run_id'], self.ga_config, self._strategy(),
-                                 p['task'], timeout_s=p['attempt_timeout_s'])
+                                 p['task'], timeout_s=p['attempt_timeout_s'],
+                                 verify=self._verify_settings(),
+                                 predict_scores=self.model.predict_scores,
+                                 rank_by_model=p['verify_rank'] == 'model')
         except RunConfigMismatch as error:
             self.store.close()
             raise ParameterError(str(error)) from error
@@ -100,7 +119,7 @@ class GaDriver(Node):
         self.create_timer(p['dispatch_period_s'], self._dispatch)
         self.create_timer(10.0, self._log_progress)
         self.get_logger().info(
-            f'run {p["run_id"]!r}: {self.ga_config.n_attempts} attempts planned, '
+            f'run {p["run_id"]!r}: {self.driver.n_attempts} attempts planned, '
             f'{self.driver.replayed} '
             f'resumed from {p["store_path"]}, generation {self.ga.generation}')
         self._publish_best()
@@ -117,8 +136,18 @@ class GaDriver(Node):
                                 p['candidate_pool'], p['warmup_generations'], p['min_random'])
         return Unassisted()
 
+    def _verify_settings(self):
+        p = self.config
+        if p['verify_repeats'] == 0:
+            return None
+        try:
+            return VerifySettings(p['verify_repeats'], p['verify_every'], p['verify_alpha'])
+        except ValueError as error:
+            raise ParameterError(f'{error} (verify_repeats 0 switches verification off)') \
+                from error
+
     def _log_selection(self) -> None:
-        if self.ga.done:
+        if self.driver.done:
             self._finish()
             return
         for trial in self.ga.plan:
@@ -149,7 +178,7 @@ class GaDriver(Node):
                 self.get_logger().warning(f'cell {cell_id!r} left the graph')
 
     def _dispatch(self) -> None:
-        if self.ga.done:
+        if self.driver.done:
             return
         self._discover_cells()
         for send in self.driver.poll(time.monotonic()):
@@ -174,6 +203,8 @@ class GaDriver(Node):
                                    f'from {msg.cell_id!r}')
         elif handled.summary is not None:
             self._on_generation(handled.summary)
+        elif handled.verdict is not None:
+            self._on_verdict(handled.verdict)
         self._dispatch()  # the cell that answered is free now
 
     def _on_generation(self, summary) -> None:
@@ -184,27 +215,39 @@ class GaDriver(Node):
             f'success {best.best_success_rate:.0%}')
         self._summaries.publish(summary_msg(
             self.config['run_id'], summary, self.ga_config.n_generations,
-            self.store.count(self.config['run_id']), self.ga_config.n_attempts,
+            self.store.count(self.config['run_id']), self.driver.n_attempts,
             self.get_clock().now().to_msg()))
         self._publish_best()
         self._log_selection()
 
+    def _on_verdict(self, verdict) -> None:
+        self.get_logger().info(f'verification after generation {verdict.generation + 1}: '
+                               f'{verdict.reason}')
+        self._publish_best()
+        if self.driver.done:
+            self._finish()
+
     def _publish_best(self) -> None:
-        self._best.publish(Float64MultiArray(data=self.ga.best_genes.tolist()))
+        """Latch the run's answer: the last verdict's (verification on), else the GA best."""
+        self._best.publish(Float64MultiArray(data=self.driver.answer.tolist()))
 
     def _log_progress(self) -> None:
         done = self.store.count(self.config['run_id'])
-        total = self.ga_config.n_attempts
+        total = self.driver.n_attempts
         rate = (done - self.driver.replayed) / max(time.monotonic() - self._started, 1e-9)
         eta = f'{(total - done) / rate:.0f} s' if rate > 0 else 'unknown'
         self.get_logger().info(f'{done}/{total} attempts, {rate:.2f} attempts/s, '
                                f'{len(self.driver.dispatcher.cells)} cells, ETA {eta}')
 
     def _finish(self) -> None:
-        self.get_logger().info(f'run {self.config["run_id"]!r} complete: best genes '
-                               f'{np.round(self.ga.best_genes, 4).tolist()}')
+        verdict = self.driver.verdict
+        why = f' ({verdict.reason})' if verdict is not None else ' (the GA best, not verified)'
+        self.get_logger().info(f'run {self.config["run_id"]!r} complete: answer '
+                               f'{np.round(self.driver.answer, 4).tolist()}{why}')
         if self.config['learning_curve_png'] and self.ga.history:
-            save_learning_curve(self.ga.history, self.config['learning_curve_png'])
+            save_learning_curve(self.ga.history, self.config['learning_curve_png'],
+                                verdicts=[v.verdict for _, v in
+                                          sorted(self.driver.verifications.items())])
         if self.config['exit_when_done']:
             self.context.try_shutdown()
 
