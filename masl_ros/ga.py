@@ -244,7 +244,14 @@ class ClanGA:
             self.tell(record.key, record.result)
         return len(records)
 
+    def new_attempts(self) -> list:
+        """Return attempts opened within a generation since the last call (none here)."""
+        return []
+
     def _index(self, key):
+        return self._index_of(key, self.config.n_repeats)
+
+    def _index_of(self, key, n_repeats):
         if key.run_id != self.run_id:
             raise ValueError(f'attempt {tuple(key)} belongs to run {key.run_id!r}, '
                              f'not {self.run_id!r}')
@@ -253,9 +260,9 @@ class ClanGA:
             raise ValueError(f'attempt {tuple(key)} is of generation {generation}, but '
                              f'generation {self.generation} is open')
         c = self.config
-        if not (clan < c.n_clans and member <= c.n_children and 0 <= key.repeat < c.n_repeats):
+        if not (clan < c.n_clans and member <= c.n_children and 0 <= key.repeat < n_repeats):
             raise ValueError(f'attempt {tuple(key)} is outside {c.n_clans} clans x '
-                             f'{c.n_children + 1} members x {c.n_repeats} repeats')
+                             f'{c.n_children + 1} members x {n_repeats} repeats')
         return clan, member, key.repeat
 
     def _start_generation(self):

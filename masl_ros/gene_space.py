@@ -11,7 +11,8 @@ from masl_ros.scoring import score_problems, Scoring
 PAPER = 'paper'     # this generation's R-attempt means (the paper's protocol)
 POOLED = 'pooled'   # a surviving parent is judged on all its attempts
 LCB = 'lcb'         # pooled, ranked by mean - z * SE
-SELECTIONS = (PAPER, POOLED, LCB)
+RACING = 'racing'   # pooled, adaptive repeats: members clearly behind stop early
+SELECTIONS = (PAPER, POOLED, LCB, RACING)
 
 
 class ConfigError(ValueError):
@@ -115,7 +116,8 @@ class GAConfig:
     ``'paper'`` compares this generation's R-attempt means; ``'pooled'`` lets a surviving
     parent keep every attempt it had as parent (and as the child that took over) and
     compares their mean; ``'lcb'`` pools too and compares lower confidence bounds, mean
-    score minus ``lcb_z`` standard errors (docs/genes.md: the GA's selection options).
+    score minus ``lcb_z`` standard errors; ``'racing'`` pools and spends the clan's
+    ``(K + 1) R`` attempts adaptively (``masl_ros.racing``; docs/genes.md).
     """
 
     lo: np.ndarray
@@ -193,7 +195,7 @@ class GAConfig:
             del out['common_offsets']
         if self.selection == PAPER:
             del out['selection']
-        if self.selection != LCB:
+        if self.selection not in (LCB, RACING):
             del out['lcb_z']
         return out
 

@@ -16,8 +16,16 @@ import numpy as np
 from masl_ros.assist import Unassisted
 from masl_ros.dispatch import Dispatcher, ResultStatus
 from masl_ros.ga import ClanGA
+from masl_ros.gene_space import RACING
+from masl_ros.racing import RacingGA
 from masl_ros.verification import (candidate_set, is_verification_id, MODEL_BEST,
                                    parse_verification_id, Verification)
+
+
+def new_ga(config, run_id: str, strategy=None, planned=None) -> ClanGA:
+    """Return the GA of ``config``: the clan GA, or its racing variant."""
+    ga_class = RacingGA if config.selection == RACING else ClanGA
+    return ga_class(config, run_id, strategy, planned=planned)
 
 
 def run_config(config, strategy, verify=None) -> dict:
@@ -43,7 +51,7 @@ def resume_ga(store, run_id: str, config, strategy=None, task: str = '',
     """
     strategy = strategy if strategy is not None else Unassisted()
     store.open_run(run_id, run_config(config, strategy, verify), task)
-    ga = ClanGA(config, run_id, strategy, planned=store.load_plan(run_id))
+    ga = new_ga(config, run_id, strategy, planned=store.load_plan(run_id))
     return ga, ga.replay(a for a in store.attempts(run_id)
                          if not is_verification_id(a.key.trial_id))
 
@@ -161,6 +169,7 @@ class Driver:
                 self.store.save_verdict(self.run_id, generation, verdict.to_dict())
             return Handled(receipt.status, verdict=verdict)
         summary = self.ga.tell(attempt.key, result)
+        self.dispatcher.submit(self.ga.new_attempts())   # a racing round that just opened
         if summary is not None:
             if summary.generation in self._points:
                 self.dispatcher.submit(

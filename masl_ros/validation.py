@@ -12,9 +12,10 @@ import math
 import numpy as np
 
 from masl_ros.assist import Unassisted
-from masl_ros.ga import ClanGA
 from masl_ros.gene_space import GAConfig
+from masl_ros.runner import new_ga
 from masl_ros.trial import Outcome
+from masl_ros.verification import is_verification_id
 
 HELD_OUT_KEY = 2
 _UINT32_END = 2 ** 32
@@ -146,8 +147,8 @@ def run_sequences(store, run_id: str) -> RunSequences:
     if stored is None:
         raise ValueError(f'run {run_id!r} is not in {store.path}')
     config = GAConfig.from_dict(stored['ga'])
-    ga = ClanGA(config, run_id, Unassisted(), planned=store.load_plan(run_id))
-    ga.replay(store.attempts(run_id))
+    ga = new_ga(config, run_id, Unassisted(), planned=store.load_plan(run_id))
+    ga.replay(a for a in store.attempts(run_id) if not is_verification_id(a.key.trial_id))
     history = ga.history
     grandparent_time_s = (float(np.mean([c.parent_mean_time_s for c in history[0].clans]))
                           if history else math.nan)

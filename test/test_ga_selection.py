@@ -6,6 +6,8 @@ from synthetic_objectives import cliff, T_MAX_S, true_expected_time_s
 
 from masl_ros.ga import ClanGA, natural_score_sd
 from masl_ros.gene_space import ConfigError, GAConfig
+from masl_ros.runner import new_ga, run
+from masl_ros.store import TrialStore
 from masl_ros.trial import AttemptResult, Outcome
 
 
@@ -106,3 +108,54 @@ def test_a_paper_run_stores_the_config_it_stored_before_the_options():
     stored = config(selection='lcb', lcb_z=2.0).to_dict()
     assert stored['selection'] == 'lcb' and stored['lcb_z'] == 2.0
     assert GAConfig.from_dict(stored).selection == 'lcb'
+
+
+def racing(**overrides):
+    return new_ga(config(selection='racing', lcb_z=1.0, **overrides), 'run')
+
+
+def test_racing_spends_the_clans_budget_adaptively_and_stops_members_clearly_behind():
+    ga = racing(n_generations=1)
+    told = {}
+    while not ga.done:
+        for attempt in ga.pending_attempts():
+            ga.tell(attempt.key, cliff(attempt))
+            key = (attempt.trial.clan, attempt.trial.member)
+            told[key] = told.get(key, 0) + 1
+    for clan in range(4):
+        counts = [told[(clan, m)] for m in range(11)]
+        assert sum(counts) <= 11 * 3
+        assert min(counts) == 2      # ceil(R / 2): out after the first round
+        assert max(counts) > 2       # contenders raced on
+    assert max(told.values()) > 3    # the saved attempts went to contenders
+
+
+def test_racing_gives_the_same_run_whatever_the_order_of_results():
+    def run_in(order_seed):
+        ga, rng = racing(n_generations=3), np.random.default_rng(order_seed)
+        while not ga.done:
+            pending = ga.pending_attempts()
+            for i in rng.permutation(len(pending)):
+                ga.tell(pending[i].key, cliff(pending[i]))
+        return [h.to_dict() for h in ga.history]
+
+    assert run_in(1) == run_in(2)
+
+
+def test_racing_resumes_from_stored_attempts_to_the_identical_run(tmp_path):
+    with TrialStore(tmp_path / 'trials.db', synchronous='NORMAL') as store:
+        whole = run(store, 'whole', config(selection='racing', n_generations=3),
+                    cliff).ga
+        told = []
+
+        def crash_after_50(attempt):
+            if len(told) == 50:
+                raise KeyboardInterrupt
+            told.append(attempt.key)
+            return cliff(attempt)
+
+        with pytest.raises(KeyboardInterrupt):
+            run(store, 'cut', config(selection='racing', n_generations=3), crash_after_50)
+        resumed = run(store, 'cut', config(selection='racing', n_generations=3), cliff)
+    assert resumed.replayed == 50
+    assert [h.to_dict() for h in resumed.ga.history] == [h.to_dict() for h in whole.history]
