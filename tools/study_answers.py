@@ -181,7 +181,7 @@ def run_record(store, run_id, outcome, config, assist, study, arm, seed):
     }
 
 
-def held_out(work, study, records, n_seeds):
+def held_out(work, study, records, n_seeds, n_jobs=2):
     """Validate every distinct answer of the records on the held-out bank; cache by genes."""
     cache_path = os.path.join(work, f'{study}_held_out_{n_seeds}.json')
     cache = json.load(open(cache_path)) if os.path.exists(cache_path) else {}
@@ -194,16 +194,24 @@ def held_out(work, study, records, n_seeds):
             wanted.add(json.dumps(point['verdict']['candidates'][point['verdict']['answer']]
                                   ['genes']))
     todo = sorted(wanted - set(cache))
-    if todo:
-        cell = Cell(params.get('task', 'valve_body'))
-        for key in todo:
-            genes = json.loads(key)
-            results = [cell.run_attempt(genes, int(s)) for s in seeds]
-            cache[key] = [dataclasses.asdict(r) | {'outcome': int(r.outcome)} for r in results]
+    jobs = [(params.get('task', 'valve_body'), key, seeds.tolist()) for key in todo]
+    with multiprocessing.get_context('spawn').Pool(n_jobs) as pool:
+        for key, results in pool.imap_unordered(_held_out_one, jobs):
+            cache[key] = results
             with open(cache_path, 'w') as f:
                 json.dump(cache, f)
-        cell.close()
     return cache
+
+
+def _held_out_one(job):
+    """Run one gene sequence (a JSON key) on every held-out seed; return plain results."""
+    task, key, seeds = job
+    cell = Cell(task)
+    try:
+        results = [cell.run_attempt(json.loads(key), int(s)) for s in seeds]
+    finally:
+        cell.close()
+    return key, [dataclasses.asdict(r) | {'outcome': int(r.outcome)} for r in results]
 
 
 def _validation(cache, genes, scoring):
@@ -214,14 +222,14 @@ def _validation(cache, genes, scoring):
     return v, float(np.mean([r.peak_force_n for r in results]))
 
 
-def report(work, study, out, n_seeds, arms):
+def report(work, study, out, n_seeds, arms, n_jobs=2):
     """Tabulate held-out numbers per arm and seed; write summary.json and a figure."""
     records = []
     for arm in arms:
         for name in sorted(os.listdir(work)):
             if name.startswith(f'{study}_{arm}_s') and name.endswith('.json'):
                 records.append(json.load(open(os.path.join(work, name))))
-    cache = held_out(work, study, records, n_seeds)
+    cache = held_out(work, study, records, n_seeds, n_jobs)
     os.makedirs(out, exist_ok=True)
     summary = {'study': study, 'held_out_seeds': n_seeds, 'held_out_root': HELD_OUT_ROOT,
                'runs': []}
@@ -356,7 +364,7 @@ def main(argv=None):
             for path in pool.imap_unordered(run_one, jobs):
                 print(f'done {path}', flush=True)
     else:
-        report(args.work, args.study, args.out, args.held_out, args.arms)
+        report(args.work, args.study, args.out, args.held_out, args.arms, args.jobs)
     return 0
 
 
