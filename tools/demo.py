@@ -4,7 +4,8 @@ Run a short valve-body GA over the real graph and print what happened.
 Starts, as separate processes from the installed executables: ``--cells`` simulated
 controllers (robot side), the model node and the GA driver (PC side), on a reserved
 ROS domain with loopback-only discovery. Prints each generation as the driver
-publishes it, then the model's quality, and exits 0 when the run completed.
+publishes it, the verified answer (``--verify-repeats`` fresh common offsets per
+candidate), then the model's quality, and exits 0 when the run completed.
 """
 
 import argparse
@@ -19,6 +20,7 @@ from masl_interfaces.msg import GenerationSummary
 from masl_interfaces.srv import GetQuality
 from masl_ros.nodes.ga_driver import LATCHED
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
+from masl_ros.store import TrialStore
 
 
 def main(argv=None) -> int:
@@ -32,6 +34,8 @@ def main(argv=None) -> int:
     parser.add_argument('--generations', type=int, default=6)
     parser.add_argument('--assist', default='model_ranked',
                         choices=('none', 'model_ranked', 'quality_gated'))
+    parser.add_argument('--verify-repeats', type=int, default=10,
+                        help='attempts per candidate when verifying the answer (0: off)')
     parser.add_argument('--out', default='', help='folder for the store, logs and the curve')
     args = parser.parse_args(argv)
 
@@ -60,6 +64,7 @@ def main(argv=None) -> int:
             **run, 'n_clans': args.clans, 'n_children': args.children,
             'n_repeats': args.repeats, 'n_generations': args.generations,
             'assist': args.assist, 'warmup_generations': min(3, args.generations - 1),
+            'verify_repeats': args.verify_repeats,
             'exit_when_done': True,
             'learning_curve_png': os.path.join(out, 'learning_curve.png')})
         wait_until(lambda: driver.poll() is not None, 3600.0, 'the GA driver to finish')
@@ -68,6 +73,7 @@ def main(argv=None) -> int:
                   f'{graph.log_path("ga_driver")}', file=sys.stderr)
             return 1
         wait_until(lambda: len(summaries) == args.generations, 10.0, 'the last summary')
+        _print_answer(store, run['run_id'])
         _print_quality(probe)
     elapsed = time.monotonic() - started
     print(f'{total} attempts in {elapsed:.1f} s wall ({total / elapsed:.1f} attempts/s); '
@@ -84,6 +90,20 @@ def _print_generation(msg: GenerationSummary, started: float, summaries: list) -
           f'{best.parent_mean_time_s:.3f} s (score {best.parent_mean_score:.3f}, success '
           f'{best.parent_success_rate:.0%}); {took_over}/{len(msg.clans)} clans changed parent; '
           f'{best.selection or "unassisted"}', flush=True)
+
+
+def _print_answer(store_path: str, run_id: str) -> None:
+    with TrialStore(store_path) as store:
+        verdicts = store.verdicts(run_id)
+        total = store.count(run_id)
+    if not verdicts:
+        print(f'answer: the GA best (verification off); {total} attempts in all')
+        return
+    verdict = verdicts[-1]
+    answer = verdict['candidates'][verdict['answer']]
+    print(f"answer: {answer['label']}, verified {answer['expected_time_s']:.3f} s "
+          f"({answer['success_rate']:.0%} success) on fresh offsets; {verdict['reason']}; "
+          f'{total} attempts in all, verification included')
 
 
 def _print_quality(probe) -> None:
