@@ -60,6 +60,8 @@ ARMS = {
     'robust_quality_gated': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
                              'assist': 'quality_gated'},
     'paper_model_ranked': {'assist': 'model_ranked'},
+    'paper_quality_gated': {'assist': 'quality_gated'},
+    'racing': {'selection': 'racing', 'lcb_z': 2.0},
     # "quickly and gently": 1 N of mean force is worth 0.125 s (beta 0.8, f_max 20 N).
     'robust_gentle': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
                       'beta': 0.8, 'f_max_n': 20.0},
@@ -247,7 +249,9 @@ def report(work, study, out, n_seeds, arms, n_jobs=2):
                     'minus_grandparent_s': diff, 'minus_grandparent_se_s': se,
                     'outcomes': v.outcome_counts}
 
-        entry = {k: r[k] for k in ('arm', 'seed', 'run_id', 'n_attempts', 'outcomes')}
+        kept = ('arm', 'seed', 'run_id', 'n_attempts', 'outcomes', 'final_quality', 'wall_s',
+                'model_notes')
+        entry = {k: r.get(k) for k in kept}
         entry['grandparent'] = measure(r['config']['grandparent'])
         entry['answer'] = measure(r['answer_genes'])
         entry['answer_genes'] = r['answer_genes']
@@ -265,6 +269,7 @@ def report(work, study, out, n_seeds, arms, n_jobs=2):
     with open(os.path.join(out, f'{study}_summary.json'), 'w') as f:
         json.dump(summary, f, indent=1)
     print_tables(summary, arms)
+    print_progress(summary, arms)
     plot(summary, arms, os.path.join(out, f'{study}.png'))
     return summary
 
@@ -308,6 +313,38 @@ def print_tables(summary, arms):
               f'{half}/{len(rs)} | '
               f"{np.mean([r['ga_best']['expected_time_s'] for r in rs]):.2f} | "
               f"{np.mean([r['ga_self_estimate_s'] for r in rs]):.3f} |")
+
+
+def print_progress(summary, arms):
+    """Print attempts to the grandparent's level and, for assisted arms, to the base's final."""
+    runs = summary['runs']
+    final = {arm: np.mean([r['answer']['expected_time_s'] for r in runs if r['arm'] == arm])
+             for arm in arms if any(r['arm'] == arm for r in runs)}
+    print('| arm | attempts until the answer beats the grandparent by 2 SE, per seed | '
+          'attempts until the answer reaches the unassisted final level, per seed | '
+          'final F / H / Phi / Q (mean) |')
+    print('|---|---|---|---|')
+    for arm in arms:
+        rs = sorted([r for r in runs if r['arm'] == arm], key=lambda r: r['seed'])
+        if not rs:
+            continue
+        beat = [next((p['attempts'] for p in r['curve']
+                      if p['held_out']['minus_grandparent_s']
+                      < -2 * p['held_out']['minus_grandparent_se_s']), None) for r in rs]
+        base = arm.rsplit('_', 2)[0] if arm.endswith(('model_ranked', 'quality_gated')) \
+            else None
+        reach = ['-'] * len(rs)
+        if base in final:
+            reach = [next((p['attempts'] for p in r['curve']
+                           if p['held_out']['expected_time_s'] <= final[base]), None)
+                     for r in rs]
+        q = [r.get('final_quality') or {} for r in rs]
+        names = ('fitness', 'horizontal_score', 'frequency_score', 'quality')
+        quality = ' / '.join(f'{np.mean([x.get(k, np.nan) for x in q]):.2f}' for k in names)
+        print(f"| {arm} | {', '.join(str(b) for b in beat)} | "
+              f"{', '.join(str(x) for x in reach)}"
+              f"{f' (base {base}: {final[base]:.2f} s)' if base in final else ''} | "
+              f'{quality} |')
 
 
 def plot(summary, arms, path):
