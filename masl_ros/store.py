@@ -61,6 +61,12 @@ CREATE TABLE IF NOT EXISTS attempts (
     PRIMARY KEY (run_id, trial_id, repeat)
 );
 CREATE INDEX IF NOT EXISTS attempts_by_generation ON attempts (run_id, generation);
+CREATE TABLE IF NOT EXISTS verdicts (
+    run_id       TEXT NOT NULL REFERENCES runs (run_id),
+    generation   INTEGER NOT NULL,
+    verdict_json TEXT NOT NULL,
+    PRIMARY KEY (run_id, generation)
+);
 """
 _ATTEMPT_COLUMNS = ('run_id, trial_id, repeat, generation, clan, member, role, origin, '
                     'genes_json, seed, cell_id, outcome, outcome_name, time_s, mean_force_n, '
@@ -210,9 +216,9 @@ class TrialStore:
         """Return every stored trial of ``run_id`` by trial id (``ClanGA``'s ``planned``)."""
         with self._lock:
             rows = self._db.execute(
-                'SELECT trial_id, generation, clan, member, origin, note, genes_json '
+                'SELECT trial_id, generation, clan, member, origin, note, genes_json, role '
                 'FROM trials WHERE run_id = ?', (run_id,)).fetchall()
-        return {r[0]: Trial(r[0], r[1], r[2], r[3], json.loads(r[6]), r[4], r[5])
+        return {r[0]: Trial(r[0], r[1], r[2], r[3], json.loads(r[6]), r[4], r[5], r[7])
                 for r in rows}
 
     def record(self, attempt: Attempt, result: AttemptResult, score: float,
@@ -234,6 +240,19 @@ class TrialStore:
                 f'INSERT OR IGNORE INTO attempts ({_ATTEMPT_COLUMNS}) '
                 f'VALUES ({", ".join("?" * len(row))})', row)
             return cursor.rowcount == 1
+
+    def save_verdict(self, run_id: str, generation: int, verdict: dict) -> None:
+        """Commit a verification point's verdict (``Verdict.to_dict``); it never changes."""
+        with self._lock, self._db:
+            self._db.execute('INSERT OR IGNORE INTO verdicts VALUES (?, ?, ?)',
+                             (run_id, generation, json.dumps(verdict, allow_nan=False)))
+
+    def verdicts(self, run_id: str) -> list:
+        """Return the stored verdicts of ``run_id`` in generation order (plain values)."""
+        with self._lock:
+            rows = self._db.execute('SELECT verdict_json FROM verdicts WHERE run_id = ? '
+                                    'ORDER BY generation', (run_id,)).fetchall()
+        return [json.loads(r[0]) for r in rows]
 
     def count(self, run_id: str) -> int:
         """Count the committed attempts of ``run_id``."""
@@ -278,10 +297,11 @@ class TrialStore:
 
 
 def _stored_attempt(row):
-    (run_id, trial_id, repeat, generation, clan, member, _role, origin, genes_json, seed,
+    (run_id, trial_id, repeat, generation, clan, member, role, origin, genes_json, seed,
      cell_id, outcome, _name, time_s, mean_force_n, peak_force_n, stages, detail, score,
      sent_at, received_at) = row
-    trial = Trial(trial_id, generation, clan, member, json.loads(genes_json), origin)
+    trial = Trial(trial_id, generation, clan, member, json.loads(genes_json), origin,
+                  role=role)
     result = AttemptResult(Outcome(outcome), time_s, mean_force_n, peak_force_n, stages, detail)
     return StoredAttempt(Attempt(run_id, trial, repeat, seed), result, score, cell_id,
                          sent_at, received_at)
