@@ -13,4 +13,5 @@ PATH=$venv/bin:$PATH "$venv/bin/colcon" --log-base build/log build \
   --paths masl_interfaces . \
   --merge-install --install-base "$venv" --build-base build \
   --event-handlers console_direct- console_stderr- summary+ \
-  --cmake-args -DBUILD_TESTING=OFF "-DPython3_EXECUTABLE=$python"
+  --cmake-args -DBUILD_TESTING=OFF "-DPython3_EXECUTABLE=$python" \
+    -UCMAKE_PROJECT_INCLUDE   # a build folder of an earlier version injected the fix this way
