@@ -7,9 +7,13 @@ on (run_id, trial_id, repeat). The schema is documented in ``docs/store.md``.
 
 from dataclasses import dataclass
 import json
+import logging
+import os
+import pathlib
 import sqlite3
 import threading
 import time
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -17,6 +21,11 @@ from masl_ros.ga import Attempt, AttemptKey, Trial
 from masl_ros.trial import AttemptResult, Outcome
 
 SCHEMA_VERSION = 1
+# PRAGMA application_id of every masl trial store: 'MASL' in ASCII. A file with another
+# id, or with id 0 and tables that are not ours, belongs to someone else.
+APPLICATION_ID = 0x4D41534C
+_SQLITE_HEADER = b'SQLite format 3\x00'
+_SQLITE_BUSY, _SQLITE_LOCKED = 5, 6
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS runs (
     run_id      TEXT PRIMARY KEY,
@@ -75,6 +84,118 @@ _ATTEMPT_COLUMNS = ('run_id, trial_id, repeat, generation, clan, member, role, o
 
 class RunConfigMismatch(ValueError):
     """A run id exists in the store with a different configuration."""
+
+
+class StoreError(Exception):
+    """
+    The store's path cannot be used: nothing there was changed.
+
+    Raised for an empty path, a missing or read-only folder, a folder, a file that is
+    not SQLite or is corrupt, a foreign SQLite file, another schema version, and a store
+    that stayed locked by another process past the retry bound.
+    """
+
+
+def _columns(db, table):
+    return tuple((name, kind.upper(), notnull, pk) for name, kind, notnull, pk in db.execute(
+        'SELECT name, type, "notnull", pk FROM pragma_table_info(?)', (table,)))
+
+
+def _tables(db) -> dict:
+    names = [r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' "
+                                      "AND name NOT LIKE 'sqlite_%' ORDER BY name")]
+    return {name: _columns(db, name) for name in names}
+
+
+def _our_tables() -> dict:
+    db = sqlite3.connect(':memory:')
+    try:
+        db.executescript(_SCHEMA)
+        return _tables(db)
+    finally:
+        db.close()
+
+
+_TABLES = _our_tables()
+
+
+def _foreign(path, tables) -> Optional[str]:
+    """Say how ``tables`` (name -> columns) differ from a masl store's, or None."""
+    strangers = sorted(set(tables) - set(_TABLES))
+    if strangers or not tables:
+        return (f'{path} is not a masl trial store: it holds tables: '
+                f'{", ".join(sorted(tables)) or "none"}')
+    for name, columns in sorted(tables.items()):
+        if columns != _TABLES[name]:
+            return (f'{path} is not a masl trial store: its table {name} has columns '
+                    f'({", ".join(c[0] for c in columns)}), a masl store\'s {name} has '
+                    f'({", ".join(c[0] for c in _TABLES[name])})')
+    return None
+
+
+def check_store_file(path: str) -> None:
+    """
+    Refuse, by raising StoreError, a path a trial store must not be opened at; read only.
+
+    A missing file in a writable folder, an empty file, and a SQLite file that is a masl
+    store of this schema version (stamped with APPLICATION_ID, or unstamped from earlier
+    versions but holding only our tables) are accepted; anything else is refused naming
+    the path and what was found there.
+    """
+    if not path:
+        raise StoreError('the store path is empty: SQLite would use a temporary database '
+                         'deleted on close, and a killed run could not be resumed')
+    if path == ':memory:':
+        return
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise StoreError(f'{path} is a folder, not a trial store file')
+    if not os.path.isdir(folder):
+        raise StoreError(f'{path}: its folder {folder} does not exist')
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise StoreError(f'{path}: its folder {folder} is not writable (SQLite writes its '
+                         f'journal beside the store)')
+    if not os.path.exists(path):
+        return
+    if not os.access(path, os.R_OK | os.W_OK):
+        raise StoreError(f'{path} is not readable and writable by this user')
+    with open(path, 'rb') as stream:
+        head = stream.read(len(_SQLITE_HEADER))
+    if not head:
+        return  # an empty file is a new SQLite database
+    if head != _SQLITE_HEADER:
+        raise StoreError(f'{path} is not an SQLite database (it starts with {head!r}); '
+                         f'left untouched')
+    uri = pathlib.Path(path).absolute().as_uri() + '?mode=ro'
+    try:
+        db = sqlite3.connect(uri, uri=True)
+        try:
+            application_id = db.execute('PRAGMA application_id').fetchone()[0]
+            version = db.execute('PRAGMA user_version').fetchone()[0]
+            tables = _tables(db)
+        finally:
+            db.close()
+    except sqlite3.DatabaseError as error:
+        raise StoreError(f'{path} is not a readable SQLite database ({error}); '
+                         f'left untouched') from error
+    if application_id not in (0, APPLICATION_ID):
+        raise StoreError(f'{path} is not a masl trial store: it has application_id '
+                         f'{application_id} (a masl store has {APPLICATION_ID}); left untouched')
+    if application_id == 0 and not tables and version == 0:
+        return  # an SQLite file with nothing in it yet
+    problem = _foreign(path, tables)
+    if problem:
+        raise StoreError(problem + '; left untouched')
+    if version not in ((0, SCHEMA_VERSION) if application_id == 0 else (SCHEMA_VERSION,)):
+        raise StoreError(f'{path} has store schema version {version}; this code reads '
+                         f'version {SCHEMA_VERSION}; left untouched')
+
+
+def _is_busy(error: sqlite3.OperationalError) -> bool:
+    code = getattr(error, 'sqlite_errorcode', None)
+    if code is not None:
+        return code & 0xff in (_SQLITE_BUSY, _SQLITE_LOCKED)
+    return 'locked' in str(error) or 'busy' in str(error)
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,23 +257,63 @@ class TrialStore:
 
     ``synchronous='FULL'`` also survives power loss; ``'NORMAL'`` (faster) survives a
     killed process, which is all a resume needs.
+
+    The file is checked (``check_store_file``) before anything is written: a foreign,
+    corrupt or non-SQLite file raises StoreError and is left as it was. A write that
+    finds the store locked by another process (SQLite waits ``timeout_s`` itself) is
+    retried with backoff for up to ``busy_timeout_s``, each retry reported through
+    ``on_busy(message)`` (default: the ``masl_ros.store`` logger); past that bound it
+    raises StoreError and nothing of that write is kept in the file.
     """
 
-    def __init__(self, path, synchronous: str = 'FULL'):
+    def __init__(self, path, synchronous: str = 'FULL', timeout_s: float = 5.0,
+                 busy_timeout_s: float = 60.0,
+                 on_busy: Optional[Callable[[str], None]] = None):
         if synchronous not in ('FULL', 'NORMAL'):
             raise ValueError(f"synchronous must be 'FULL' or 'NORMAL', got {synchronous!r}")
-        self.path = str(path)
+        self.path = os.fspath(path)
+        self.busy_timeout_s = busy_timeout_s
+        self._on_busy = on_busy or logging.getLogger(__name__).warning
+        check_store_file(self.path)
         self._lock = threading.Lock()
-        self._db = sqlite3.connect(self.path, check_same_thread=False)
-        self._db.execute('PRAGMA journal_mode=WAL')
-        self._db.execute(f'PRAGMA synchronous={synchronous}')
-        self._db.execute('PRAGMA foreign_keys=ON')
-        version = self._db.execute('PRAGMA user_version').fetchone()[0]
-        if version not in (0, SCHEMA_VERSION):
-            raise ValueError(f'{self.path} has store schema version {version}; this code '
-                             f'reads version {SCHEMA_VERSION}')
-        self._db.executescript(_SCHEMA)
-        self._db.execute(f'PRAGMA user_version={SCHEMA_VERSION}')
+        self._db = sqlite3.connect(self.path, timeout=timeout_s, check_same_thread=False)
+        try:
+            self._write(lambda: self._db.execute('PRAGMA journal_mode=WAL'), transaction=False)
+            self._db.execute(f'PRAGMA synchronous={synchronous}')
+            self._db.execute('PRAGMA foreign_keys=ON')
+            self._write(lambda: self._db.executescript(
+                _SCHEMA + f'PRAGMA user_version={SCHEMA_VERSION};'
+                f'PRAGMA application_id={APPLICATION_ID};'), transaction=False)
+        except BaseException:
+            self._db.close()
+            raise
+
+    def _write(self, work: Callable[[], object], transaction: bool = True):
+        """
+        Run ``work()`` (in one transaction), retrying while another process holds the lock.
+
+        Backoff doubles from 50 ms to 2 s between tries; after ``busy_timeout_s`` raises
+        StoreError. A failed try is rolled back whole, so a retry never doubles a row.
+        """
+        deadline = time.monotonic() + self.busy_timeout_s
+        delay = 0.05
+        while True:
+            try:
+                if not transaction:
+                    return work()
+                with self._db:
+                    return work()
+            except sqlite3.OperationalError as error:
+                if not _is_busy(error):
+                    raise
+                if time.monotonic() + delay > deadline:
+                    raise StoreError(f'{self.path} stayed busy (locked by another '
+                                     f'connection) for over {self.busy_timeout_s:.0f} s: '
+                                     f'{error}') from error
+                self._on_busy(f'{self.path} is locked by another connection ({error}); '
+                              f'retrying the write in {delay:.2f} s')
+                time.sleep(delay)
+                delay = min(2 * delay, 2.0)
 
     def close(self):
         """Close the database."""
@@ -173,13 +334,19 @@ class TrialStore:
         different config or task.
         """
         canonical = _canonical(config)
-        with self._lock, self._db:
+
+        def register():
             row = self._db.execute('SELECT task, config_json FROM runs WHERE run_id = ?',
                                    (run_id,)).fetchone()
             if row is None:
                 self._db.execute('INSERT INTO runs VALUES (?, ?, ?, ?)',
                                  (run_id, task, canonical, time.time()))
-                return True
+            return row
+
+        with self._lock:
+            row = self._write(register)
+        if row is None:
+            return True
         stored = {'task': row[0], 'config': json.loads(row[1])}
         given = {'task': task, 'config': json.loads(canonical)}
         differences = _differences(stored, given)
@@ -208,9 +375,9 @@ class TrialStore:
         """Commit a generation's trials (``ClanGA.plan``) before any is dispatched."""
         rows = [(run_id, t.trial_id, t.generation, t.clan, t.member, t.role, t.origin, t.note,
                  _genes_json(t.genes)) for t in trials]
-        with self._lock, self._db:
-            self._db.executemany(
-                'INSERT OR IGNORE INTO trials VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)', rows)
+        with self._lock:
+            self._write(lambda: self._db.executemany(
+                'INSERT OR IGNORE INTO trials VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)', rows))
 
     def load_plan(self, run_id: str) -> dict:
         """Return every stored trial of ``run_id`` by trial id (``ClanGA``'s ``planned``)."""
@@ -235,17 +402,18 @@ class TrialStore:
                float(result.mean_force_n), float(result.peak_force_n),
                int(result.stages_completed), result.detail, float(score), sent_at,
                time.time() if received_at is None else received_at)
-        with self._lock, self._db:
-            cursor = self._db.execute(
+        with self._lock:
+            cursor = self._write(lambda: self._db.execute(
                 f'INSERT OR IGNORE INTO attempts ({_ATTEMPT_COLUMNS}) '
-                f'VALUES ({", ".join("?" * len(row))})', row)
+                f'VALUES ({", ".join("?" * len(row))})', row))
             return cursor.rowcount == 1
 
     def save_verdict(self, run_id: str, generation: int, verdict: dict) -> None:
         """Commit a verification point's verdict (``Verdict.to_dict``); it never changes."""
-        with self._lock, self._db:
-            self._db.execute('INSERT OR IGNORE INTO verdicts VALUES (?, ?, ?)',
-                             (run_id, generation, json.dumps(verdict, allow_nan=False)))
+        text = json.dumps(verdict, allow_nan=False)
+        with self._lock:
+            self._write(lambda: self._db.execute(
+                'INSERT OR IGNORE INTO verdicts VALUES (?, ?, ?)', (run_id, generation, text)))
 
     def verdicts(self, run_id: str) -> list:
         """Return the stored verdicts of ``run_id`` in generation order (plain values)."""
