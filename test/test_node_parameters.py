@@ -116,3 +116,73 @@ def test_the_valve_body_study_files_hold_the_study_presets_gene_space():
         assert shared['gene_hi'] == study['hi'].tolist(), path
         assert shared['mutable'] == study['mutable'].tolist(), path
         assert sections['ga_driver']['ros__parameters']['sigma0'] == study['sigma0'].tolist()
+
+
+def test_the_driver_refuses_an_empty_store_path_naming_it_and_what_is_allowed(
+        ros_domain, tmp_path):
+    with pytest.raises(ParameterError) as error:
+        build(GaDriver, ros_domain, tmp_path, store_path='')
+    message = str(error.value)
+    assert 'store_path' in message and 'empty' in message, message
+    assert 'allowed: a path' in message, message
+
+
+def store_problem(tmp_path, problem):
+    """Return a store path with ``problem`` and the words that must name it."""
+    if problem == 'missing folder':
+        return str(tmp_path / 'nowhere' / 'trials.db'), 'does not exist'
+    if problem == 'a folder':
+        return str(tmp_path), 'is a folder'
+    if problem == 'garbage file':
+        (tmp_path / 'notes.db').write_text('shopping list: pegs, holes\n')
+        return str(tmp_path / 'notes.db'), 'not an SQLite database'
+    if problem == 'foreign file':
+        import sqlite3
+        db = sqlite3.connect(tmp_path / 'theirs.db')
+        db.execute('CREATE TABLE runs (id INTEGER PRIMARY KEY, started TEXT)')
+        db.close()
+        return str(tmp_path / 'theirs.db'), 'not a masl trial store'
+    raise AssertionError(problem)
+
+
+STORE_PROBLEMS = ['missing folder', 'a folder', 'garbage file', 'foreign file']
+
+
+@pytest.mark.parametrize('problem', STORE_PROBLEMS)
+@pytest.mark.parametrize('node_class', [GaDriver, Model])
+def test_a_store_problem_at_start_names_store_path_the_path_and_the_problem(
+        node_class, problem, ros_domain, tmp_path):
+    path, found = store_problem(tmp_path, problem)
+    with pytest.raises(ParameterError) as error:
+        build(node_class, ros_domain, tmp_path, store_path=path)
+    message = str(error.value)
+    assert 'store_path' in message and path in message and found in message, message
+
+
+def test_a_read_only_store_folder_is_refused_at_start(ros_domain, tmp_path):
+    if os.geteuid() == 0:
+        pytest.skip('root writes into read-only folders')
+    folder = tmp_path / 'locked'
+    folder.mkdir()
+    folder.chmod(0o555)
+    try:
+        with pytest.raises(ParameterError, match='store_path.*not writable'):
+            build(GaDriver, ros_domain, tmp_path, store_path=str(folder / 'trials.db'))
+    finally:
+        folder.chmod(0o755)
+
+
+@pytest.mark.parametrize('executable, problem', [('ga_driver', 'garbage file'),
+                                                 ('model', 'foreign file')])
+def test_the_installed_nodes_exit_2_on_a_store_problem_without_a_traceback(
+        executable, problem, ros_domain, tmp_path):
+    path, found = store_problem(tmp_path, problem)
+    before = open(path, 'rb').read()
+    graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
+    process = graph.start(executable, executable, parameters={'store_path': path})
+    assert process.wait(timeout=60) == 2
+    graph.close()
+    log = open(graph.log_path(executable)).read()
+    assert 'store_path' in log and path in log and found in log, log
+    assert 'Traceback' not in log, log
+    assert open(path, 'rb').read() == before

@@ -15,10 +15,11 @@ from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.model_client import ModelClient
-from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
+from masl_ros.nodes.parameters import (declare_parameters, ParameterError, ParamSpec,
+                                       store_path_error)
 from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
-from masl_ros.store import RunConfigMismatch, TrialStore
+from masl_ros.store import RunConfigMismatch, StoreError, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 from masl_ros.verification import VerifySettings
 
@@ -28,7 +29,8 @@ _STUDY = valve_body_ga_parameters()
 
 PARAMETERS = (
     ParamSpec('run_id', 'valve_body', 'Run name; restarting with the same id resumes the run.'),
-    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing).'),
+    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing; '
+              'never empty, and never a file of another program).'),
     ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).'),
     ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
     ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower bound of every gene element.'),
@@ -100,7 +102,10 @@ class GaDriver(Node):
                                  f'  {error}') from error
         self.model = ModelClient(self, p['model_node'], p['model_timeout_s'], p['run_id'],
                                  lambda: self.store.count(p['run_id']))
-        self.store = TrialStore(p['store_path'])
+        try:
+            self.store = TrialStore(p['store_path'], on_busy=self.get_logger().warning)
+        except StoreError as error:
+            raise store_path_error(error) from error
         try:
             self.driver = Driver(self.store, p['run_id'], self.ga_config, self._strategy(),
                                  p['task'], timeout_s=p['attempt_timeout_s'],

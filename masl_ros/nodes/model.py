@@ -15,9 +15,10 @@ from masl_ros.model import PerformanceModel
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, quality_response
 from masl_ros.nodes.entry import run
-from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
+from masl_ros.nodes.parameters import (declare_parameters, ParameterError, ParamSpec,
+                                       store_path_error)
 from masl_ros.scoring import Scoring
-from masl_ros.store import TrialStore
+from masl_ros.store import StoreError, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 
 _STUDY = valve_body_ga_parameters()
@@ -65,7 +66,10 @@ class Model(Node):
         self._stopping = threading.Event()
         self._last_error = ''
         if p['store_path']:
-            self._learn_store(p['store_path'])
+            try:
+                self._learn_store(p['store_path'])
+            except StoreError as error:
+                raise store_path_error(error) from error
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
         # Own groups: a prediction must not wait behind a burst of results.
         services = MutuallyExclusiveCallbackGroup()
@@ -85,7 +89,7 @@ class Model(Node):
                                 random_state=p['seed'])
 
     def _learn_store(self, path: str, run_id: str = None) -> None:
-        with TrialStore(path) as store:
+        with TrialStore(path, on_busy=self.get_logger().warning) as store:
             logged = store.dataset(run_id=run_id, task=self.config['task'] or None)
         before = self.learner.n_attempts
         for i in range(len(logged.score)):

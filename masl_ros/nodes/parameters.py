@@ -100,6 +100,12 @@ def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> MappingProxyTy
     return MappingProxyType(values)
 
 
+def store_path_error(error: Exception) -> ParameterError:
+    """Turn a trial store refused at start (``store.StoreError``) into a parameter error."""
+    return ParameterError(f'store_path: {error}; allowed: a path to a masl trial store file '
+                          f'(created if missing) in an existing, writable folder')
+
+
 def as_parameters(overrides: dict) -> list:
     """Turn a plain ``{name: value}`` dict into rclpy ``Parameter`` overrides."""
     return [Parameter(name, value=value) for name, value in overrides.items()]
