@@ -189,17 +189,18 @@ class Learner:
         return predicted_scores(fit.model)(candidates)
 
     def quality(self, reference=None, grid_step: float = 0.1, half_width: int = 1,
-                run_id: str = '', min_attempts: int = 0,
-                timeout_s: float = 5.0) -> ModelQuality:
+                run_id: str = '', min_attempts: int = 0, timeout_s: float = 5.0,
+                max_surface_points: int = None) -> ModelQuality:
         """
         Compute Eqs. (4)-(11) for the last fit, on a surface through ``reference``.
 
         The default reference is the logged sequence with the best mean score; see
-        ``fit_covering`` for ``run_id`` and ``min_attempts``.
+        ``fit_covering`` for ``run_id`` and ``min_attempts``. A surface of more than
+        ``max_surface_points`` points raises ``quality.SurfaceTooLarge``.
         """
         fit = self._fit_for(run_id, min_attempts, timeout_s)
         if reference is None or len(reference) == 0:
             reference = fit.data.genes[int(np.argmax(fit.data.mean))]
         return assess_quality(predicted_scores(fit.model), fit.data, self.lo, self.hi,
                               self.mutable, reference, grid_step=grid_step,
-                              half_width=half_width)
+                              half_width=half_width, max_surface_points=max_surface_points)

@@ -22,6 +22,10 @@ DEFAULT_HALF_WIDTH = 1
 DEFAULT_MAX_GRID_POINTS = 10_000  # 21**3 = 9261: a full grid up to 3 axes at h = 0.1
 
 
+class SurfaceTooLarge(ValueError):
+    """The requested quality surface has more points than the caller allows."""
+
+
 @dataclass(frozen=True)
 class ModelQuality:
     """Every component of the quality metric, with how the surface was sampled."""
@@ -142,13 +146,35 @@ def surface_slices(n_axes, n_points, max_grid_points=DEFAULT_MAX_GRID_POINTS):
     return list(itertools.combinations(range(n_axes), 2))
 
 
+def surface_points(n_axes, grid_step=DEFAULT_GRID_STEP,
+                   max_grid_points=DEFAULT_MAX_GRID_POINTS) -> int:
+    """Count the model evaluations a surface over ``n_axes`` axes at ``grid_step`` takes."""
+    if not (0 < grid_step <= 2):
+        raise ValueError(f'grid_step must be in (0, 2] normalised units, got {grid_step!r}')
+    n = int(math.floor(2 / grid_step + 1e-9)) + 1
+    slices = surface_slices(n_axes, n, max_grid_points)
+    return sum(n ** len(spanned) for spanned in slices)
+
+
+def _check_size(n_axes, grid_step, max_grid_points, max_surface_points):
+    if max_surface_points is None:
+        return
+    points = surface_points(n_axes, grid_step, max_grid_points)
+    if points > max_surface_points:
+        raise SurfaceTooLarge(
+            f'a quality surface over {n_axes} axes at grid_step {grid_step!r} has {points} '
+            f'points, more than the limit of {max_surface_points}; use a coarser grid_step')
+
+
 def sample_surface(predict, lo, hi, mutable, reference, grid_step=DEFAULT_GRID_STEP,
-                   max_grid_points=DEFAULT_MAX_GRID_POINTS):
+                   max_grid_points=DEFAULT_MAX_GRID_POINTS, max_surface_points=None):
     """
     Evaluate the model on grids over the mutable axes, other genes held at ``reference``.
 
     Returns ``(grids, sampling)``: a list of arrays, one per slice, each with
     one dimension per axis it spans, and a sentence describing the design.
+    Raises SurfaceTooLarge, before evaluating anything, when the surface would have more
+    than ``max_surface_points`` points (None: no limit).
     """
     lo, hi = check_bounds(lo, hi)
     axes = _mutable_axes(mutable, lo.size)
@@ -156,6 +182,7 @@ def sample_surface(predict, lo, hi, mutable, reference, grid_step=DEFAULT_GRID_S
     if reference.shape[0] != 1:
         raise ValueError(f'reference must be one gene sequence, got {reference.shape[0]}')
     coordinates = grid_axis(grid_step)
+    _check_size(len(axes), grid_step, max_grid_points, max_surface_points)
     slices = surface_slices(len(axes), coordinates.size, max_grid_points)
     grids = []
     for spanned in slices:
@@ -178,7 +205,8 @@ def sample_surface(predict, lo, hi, mutable, reference, grid_step=DEFAULT_GRID_S
 
 def assess_quality(predict, samples: TrainingSet, lo, hi, mutable, reference,
                    grid_step=DEFAULT_GRID_STEP, half_width=DEFAULT_HALF_WIDTH,
-                   max_grid_points=DEFAULT_MAX_GRID_POINTS) -> ModelQuality:
+                   max_grid_points=DEFAULT_MAX_GRID_POINTS,
+                   max_surface_points=None) -> ModelQuality:
     """
     Compute Eqs. (4)-(11) for a model ``predict(genes) -> performance``.
 
@@ -186,9 +214,12 @@ def assess_quality(predict, samples: TrainingSet, lo, hi, mutable, reference,
     standard deviation (from :func:`masl_ros.dataset.group_repeats`);
     ``mutable`` is a boolean mask or index list of the gene elements the
     surface spans; ``reference`` (e.g. the current best parent) supplies
-    every other gene.
+    every other gene. A surface of more than ``max_surface_points`` points raises
+    SurfaceTooLarge before the model is evaluated at all.
     """
     lo, hi = check_bounds(lo, hi)
+    _check_size(len(_mutable_axes(mutable, lo.size)), grid_step, max_grid_points,
+                max_surface_points)
     X = check_genes(samples.genes, lo, hi, name='samples.genes')
     if not (np.shape(samples.std) == np.shape(samples.mean) == (X.shape[0],)):
         raise ValueError(f'samples.mean and samples.std need one value per sequence '
@@ -197,7 +228,7 @@ def assess_quality(predict, samples: TrainingSet, lo, hi, mutable, reference,
     e_fit = fit_error(np.asarray(predict(X), dtype=float), samples.mean)  # Eq. (4)
     sigma_n = natural_variance(samples.std)  # Eq. (5)
     grids, sampling = sample_surface(predict, lo, hi, mutable, reference, grid_step,
-                                     max_grid_points)
+                                     max_grid_points, max_surface_points)
     delta = potential_improvement(np.concatenate([g.ravel() for g in grids]))  # Eq. (7)
     e_s = smoothness_error(grids, half_width)  # Eq. (9)
     f, h, phi = (fitness(e_fit, sigma_n), horizontal_score(delta, sigma_n),  # (6), (8)

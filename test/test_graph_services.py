@@ -138,3 +138,62 @@ def test_attempts_missed_on_the_topic_are_read_from_the_store_when_a_request_nam
     answer = call(predict, request)
     assert answer.success, answer.message
     assert answer.n_sequences == MIN_SEQUENCES and len(answer.scores) == 3
+
+
+def test_a_predict_batch_beyond_the_limit_is_refused_naming_the_limit_and_the_parameter(
+        in_process):
+    in_process.add(Model, parameters={'min_sequences': MIN_SEQUENCES,
+                                      'max_predict_candidates': 10})
+    predict, _ = model_clients(in_process.plain_node('probe'))
+    rng = np.random.default_rng(0)
+    answer = call(predict, predict_request(random_valve_body_genes(rng, 11)))
+    assert not answer.success and list(answer.scores) == []
+    assert '11 candidates' in answer.message and 'max_predict_candidates' in answer.message
+    assert '10' in answer.message, answer.message
+    within = call(predict, predict_request(random_valve_body_genes(rng, 10)))
+    assert 'not trained' in within.message  # judged on its merits, not refused by size
+
+
+@pytest.mark.parametrize('overrides, limit', [
+    ({}, '1000000'), ({'max_quality_points': 100_000}, '100000')])
+def test_a_quality_grid_beyond_the_limit_is_refused_and_the_node_stays_up(
+        in_process, overrides, limit):
+    in_process.add(Model, parameters={'min_sequences': MIN_SEQUENCES, **overrides})
+    probe = in_process.plain_node('probe')
+    predict, get_quality = model_clients(probe)
+    train(probe, predict)
+    answer = call(get_quality, GetQuality.Request(grid_step=0.0001))
+    assert not answer.success and answer.trained
+    assert 'max_quality_points' in answer.message and limit in answer.message
+    assert 'grid_step 0.0001' in answer.message, answer.message
+    assert call(get_quality, GetQuality.Request(grid_step=0.25)).success
+
+
+def test_the_model_process_survives_a_grid_step_of_one_ten_thousandth(processes, in_process):
+    model = processes.start('model', 'model', parameters={'min_sequences': MIN_SEQUENCES})
+    probe = in_process.plain_node('probe')
+    predict, get_quality = model_clients(probe)
+    train(probe, predict)
+    answer = call(get_quality, GetQuality.Request(grid_step=0.0001))
+    assert not answer.success and 'max_quality_points' in answer.message
+    assert model.poll() is None
+    assert call(predict, predict_request(random_valve_body_genes(
+        np.random.default_rng(4), 2))).success
+
+
+def test_no_service_callback_takes_the_model_down(in_process, tmp_path):
+    store_path = tmp_path / 'trials.db'
+    TrialStore(store_path).close()
+    in_process.add(Model, parameters={'min_sequences': MIN_SEQUENCES,
+                                      'store_path': str(store_path), 'sync_timeout_s': 0.1})
+    predict, get_quality = model_clients(in_process.plain_node('probe'))
+    store_path.write_bytes(b'overwritten by someone else\n' * 10)  # the catch-up store breaks
+    request = predict_request(random_valve_body_genes(np.random.default_rng(2), 2))
+    request.run_id, request.min_attempts = 'missed', 4
+    for client, ask in ((predict, request),
+                        (get_quality, GetQuality.Request(run_id='missed', min_attempts=4))):
+        answer = call(client, ask, timeout_s=30.0)
+        assert not answer.success
+        assert str(store_path) in answer.message and 'not an SQLite' in answer.message
+    assert 'not trained' in call(predict, predict_request(
+        random_valve_body_genes(np.random.default_rng(3), 1)), timeout_s=30.0).message

@@ -289,3 +289,27 @@ def test_a_trained_network_scores_higher_than_one_stopped_after_two_epochs():
     stopped = quality.assess_quality(network(2).predict, samples, LO, HI, MUTABLE, REFERENCE)
     assert trained.fitness > 0.5
     assert trained.quality > stopped.quality
+
+
+def test_the_size_of_a_surface_is_known_before_anything_is_evaluated():
+    assert quality.surface_points(1, grid_step=0.5) == 5
+    assert quality.surface_points(2, grid_step=0.1) == 21 ** 2
+    assert quality.surface_points(4, grid_step=0.1) == 6 * 21 ** 2  # six 2-D slices
+    assert quality.surface_points(2, grid_step=0.0001) == 20001 ** 2
+
+
+def test_a_surface_beyond_the_limit_is_refused_before_the_model_is_called():
+    calls = []
+
+    def predict(genes):
+        calls.append(len(genes))
+        return np.zeros(len(genes))
+
+    with pytest.raises(quality.SurfaceTooLarge) as error:
+        quality.sample_surface(predict, LO, HI, [0, 1], REFERENCE, grid_step=0.0001,
+                               max_surface_points=1_000_000)
+    assert '400040001 points' in str(error.value) and '1000000' in str(error.value)
+    assert calls == []
+    grids, _ = quality.sample_surface(predict, LO, HI, [0, 1], REFERENCE, grid_step=0.5,
+                                      max_surface_points=25)
+    assert grids[0].shape == (5, 5)

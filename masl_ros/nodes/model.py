@@ -17,6 +17,7 @@ from masl_ros.nodes.convert import attempt_of, quality_response
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.parameters import (declare_parameters, ParameterError, ParamSpec,
                                        store_path_error)
+from masl_ros.quality import SurfaceTooLarge
 from masl_ros.scoring import Scoring
 from masl_ros.store import StoreError, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
@@ -41,6 +42,10 @@ PARAMETERS = (
     ParamSpec('refit_every', 10, 'every_n_sequences: new sequences between fits.', 1, 100000),
     ParamSpec('min_sequences', 5, 'Distinct sequences needed before the first fit.', 1, 100000),
     ParamSpec('grid_step', 0.1, 'Quality surface grid step h in [-1, 1] units.', 0.01, 1.0),
+    ParamSpec('max_predict_candidates', 100_000, 'Largest Predict batch, candidates; a larger '
+              'request is refused.', 1, 10_000_000),
+    ParamSpec('max_quality_points', 1_000_000, 'Largest quality surface, model evaluations; '
+              'a GetQuality whose grid_step asks for more is refused.', 1, 100_000_000),
     ParamSpec('filter_half_width', 1, 'Quality low-pass half-width k, samples.', 1, 100),
     ParamSpec('sync_timeout_s', 5.0, 'How long a request naming min_attempts waits for '
               'attempts still on their way, s.', 0.0, 600.0),
@@ -148,37 +153,57 @@ class Model(Node):
                                    f'({fit.data.n_attempts} attempts) in {fit.fit_time_s:.2f} s')
             self._request_fit()
 
-    def _on_predict(self, request, response):
+    def _answer(self, serve, request, response):
+        """Serve a request; no error takes the node down: it is the answer's message."""
         response.trained = self.learner.fit is not None
+        try:
+            return serve(request, response)
+        except (NotTrained, ValueError) as error:
+            response.message = str(error)
+        except Exception as error:  # noqa: B902 (MemoryError, StoreError, ...): answer it
+            response.message = f'{type(error).__name__}: {error}'
+            self.get_logger().error(f'request failed: {response.message}')
+        response.success = False
+        return response
+
+    def _on_predict(self, request, response):
+        return self._answer(self._predict, request, response)
+
+    def _on_quality(self, request, response):
+        return self._answer(self._quality, request, response)
+
+    def _predict(self, request, response):
         n = request.gene_length
         if n == 0 or len(request.genes) % n:
             response.message = (f'{len(request.genes)} genes do not split into candidates of '
                                 f'gene_length {n}')
             return response
-        try:
-            self._catch_up(request)
-            response.scores = self.learner.predict(
-                np.asarray(request.genes).reshape(-1, n), request.run_id,
-                request.min_attempts, self.config['sync_timeout_s']).tolist()
-        except (NotTrained, ValueError) as error:
-            response.message = str(error)
+        limit = self.config['max_predict_candidates']
+        if len(request.genes) // n > limit:
+            response.message = (f'{len(request.genes) // n} candidates are more than the '
+                                f'limit of {limit} per request (parameter '
+                                f'max_predict_candidates); split the batch')
             return response
+        self._catch_up(request)
+        response.scores = self.learner.predict(
+            np.asarray(request.genes).reshape(-1, n), request.run_id,
+            request.min_attempts, self.config['sync_timeout_s']).tolist()
         response.success = True
         response.n_sequences = self.learner.fit.data.n_sequences
         response.message = f'{len(response.scores)} candidates predicted'
         return response
 
-    def _on_quality(self, request, response):
-        response.trained = self.learner.fit is not None
+    def _quality(self, request, response):
+        self._catch_up(request)
         try:
-            self._catch_up(request)
             quality = self.learner.quality(
                 np.asarray(request.reference_genes),
                 request.grid_step or self.config['grid_step'],
                 request.filter_half_width or self.config['filter_half_width'],
-                request.run_id, request.min_attempts, self.config['sync_timeout_s'])
-        except (NotTrained, ValueError) as error:
-            response.message = str(error)
+                request.run_id, request.min_attempts, self.config['sync_timeout_s'],
+                max_surface_points=self.config['max_quality_points'])
+        except SurfaceTooLarge as error:
+            response.message = f'{error} (parameter max_quality_points)'
             return response
         response.success = True
         response.message = quality.sampling
