@@ -18,6 +18,7 @@ from masl_ros.dispatch import Dispatcher, ResultStatus
 from masl_ros.ga import ClanGA
 from masl_ros.gene_space import RACING
 from masl_ros.racing import RacingGA
+from masl_ros.store import StoreError
 from masl_ros.verification import (candidate_set, is_verification_id, MODEL_BEST,
                                    parse_verification_id, Verification)
 
@@ -71,12 +72,16 @@ class Handled:
     What became of a received result.
 
     ``summary`` is set when it completed a generation, ``verdict`` when it completed a
-    verification point.
+    verification point. ``held`` counts the counted results a busy store has not taken
+    yet (``store_error`` says why): they are kept, in order, until ``commit_pending``
+    commits them, and only then told to the GA.
     """
 
-    status: ResultStatus
+    status: ResultStatus = None
     summary: object = None
     verdict: object = None
+    held: int = 0
+    store_error: str = ''
 
 
 class Driver:
@@ -106,6 +111,7 @@ class Driver:
         self.dispatcher = Dispatcher(cell_ids, timeout_s)
         self._clock = clock
         self._sent_at = {}
+        self._held = []   # counted results the store was too busy to take, oldest first
         self.verifications = {}
         self._points = verify.points(config.n_generations) if verify is not None else ()
         self._resume_verifications()
@@ -153,7 +159,8 @@ class Driver:
 
         Raises ValueError for a malformed result (a non-finite or negative number, of any
         outcome) before anything is touched: log it and drop it. A late, duplicate or
-        unknown result is returned as such and neither stored nor told.
+        unknown result is returned as such and neither stored nor told. A counted result
+        the store is too busy to take is held (``Handled.held``) until ``commit_pending``.
         """
         check_result(result)
         score = self.ga.scoring.score(result)
@@ -161,13 +168,43 @@ class Driver:
         if not receipt.status.counts:
             return Handled(receipt.status)
         attempt = receipt.attempt
-        self.store.record(attempt, result, score, cell_id, self._sent_at.pop(attempt.key, None))
+        self._held.append((attempt, result, score, cell_id,
+                           self._sent_at.pop(attempt.key, None)))
+        return self.commit_pending(receipt.status)
+
+    @property
+    def held(self) -> int:
+        """Count the counted results waiting for a busy store."""
+        return len(self._held)
+
+    def commit_pending(self, status: ResultStatus = None) -> Handled:
+        """
+        Commit the held results oldest first, telling each to the GA once it is committed.
+
+        Stops at the first write the store refuses as busy (``store.StoreError``, after
+        its own retries) and keeps it and the rest for the next call.
+        """
+        handled = Handled(status)
+        while self._held:
+            attempt, result, score, cell_id, sent_at = self._held[0]
+            try:
+                self.store.record(attempt, result, score, cell_id, sent_at)
+            except StoreError as error:
+                return dataclasses.replace(handled, held=len(self._held),
+                                           store_error=str(error))
+            self._held.pop(0)
+            told = self._tell(attempt, result)
+            handled = dataclasses.replace(handled, summary=told.summary or handled.summary,
+                                          verdict=told.verdict or handled.verdict)
+        return handled
+
+    def _tell(self, attempt, result) -> Handled:
         if is_verification_id(attempt.trial_id):
             generation, _ = parse_verification_id(attempt.trial_id)
             verdict = self.verifications[generation].tell(attempt.key, result)
             if verdict is not None:
                 self.store.save_verdict(self.run_id, generation, verdict.to_dict())
-            return Handled(receipt.status, verdict=verdict)
+            return Handled(verdict=verdict)
         summary = self.ga.tell(attempt.key, result)
         self.dispatcher.submit(self.ga.new_attempts())   # a racing round that just opened
         if summary is not None:
@@ -175,7 +212,7 @@ class Driver:
                 self.dispatcher.submit(
                     self._start_verification(summary.generation).pending_attempts())
             self._queue_generation()
-        return Handled(receipt.status, summary)
+        return Handled(summary=summary)
 
     def _queue_generation(self):
         if not self.ga.done:

@@ -308,7 +308,7 @@ class TrialStore:
                     raise
                 if time.monotonic() + delay > deadline:
                     raise StoreError(f'{self.path} stayed busy (locked by another '
-                                     f'connection) for over {self.busy_timeout_s:.0f} s: '
+                                     f'connection) for over {self.busy_timeout_s:g} s: '
                                      f'{error}') from error
                 self._on_busy(f'{self.path} is locked by another connection ({error}); '
                               f'retrying the write in {delay:.2f} s')

@@ -1,6 +1,7 @@
 """The synchronous run loop and its resume semantics after a crash at any point."""
 
 import dataclasses
+import sqlite3
 
 import numpy as np
 import pytest
@@ -212,3 +213,31 @@ def test_a_common_offsets_run_resumes_like_an_uninterrupted_one_but_not_as_the_p
     resumed = run(store, 'run', common, Bowl())
     assert resumed.replayed == 23
     np.testing.assert_array_equal(resumed.ga.parents, reference.parents)
+
+
+def test_a_result_the_busy_store_cannot_take_is_held_until_committed_and_counted_once(
+        tmp_path, store):
+    reference = run(store, 'reference', CONFIG, Bowl()).ga
+    with TrialStore(tmp_path / 'busy.db', synchronous='NORMAL', timeout_s=0.05,
+                    busy_timeout_s=0.2, on_busy=lambda message: None) as busy:
+        driver = Driver(busy, 'run', CONFIG, cell_ids=['a'])
+        per_generation = len(driver.ga.pending_attempts())
+        [send] = driver.poll(0.0)
+        other = sqlite3.connect(busy.path, isolation_level=None)
+        other.execute('BEGIN EXCLUSIVE')   # another process keeps the store locked
+        try:
+            handled = driver.on_result(send.attempt.key, 'a', Bowl()(send.attempt))
+            assert handled.status is ResultStatus.NEW
+            assert handled.held == 1 and 'busy' in handled.store_error
+            assert driver.commit_pending().held == 1
+            assert len(driver.ga.pending_attempts()) == per_generation   # not told yet
+        finally:
+            other.execute('COMMIT')
+            other.close()
+        assert busy.count('run') == 0
+        assert driver.commit_pending().held == 0
+        assert busy.count('run') == 1
+        assert len(driver.ga.pending_attempts()) == per_generation - 1
+        drive(driver, Bowl())
+        assert busy.count('run') == CONFIG.n_attempts
+    np.testing.assert_array_equal(driver.ga.parents, reference.parents)

@@ -183,6 +183,8 @@ class GaDriver(Node):
                 self.get_logger().warning(f'cell {cell_id!r} left the graph')
 
     def _dispatch(self) -> None:
+        if self.driver.held:
+            self._handle(self.driver.commit_pending())
         if self.driver.done:
             return
         self._discover_cells()
@@ -206,11 +208,18 @@ class GaDriver(Node):
         if not handled.status.counts:
             self.get_logger().info(f'dropped {handled.status.value} result {tuple(key)} '
                                    f'from {msg.cell_id!r}')
-        elif handled.summary is not None:
+        else:
+            self._handle(handled)
+        self._dispatch()  # the cell that answered is free now
+
+    def _handle(self, handled) -> None:
+        if handled.held:
+            self.get_logger().error(f'{handled.held} result(s) held in memory until the '
+                                    f'store takes them: {handled.store_error}')
+        if handled.summary is not None:
             self._on_generation(handled.summary)
         elif handled.verdict is not None:
             self._on_verdict(handled.verdict)
-        self._dispatch()  # the cell that answered is free now
 
     def _on_generation(self, summary) -> None:
         best = summary.best_clan
