@@ -16,10 +16,10 @@ from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
-                                       ParamSpec)
+                                       ParamSpec, store_path_error)
 from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
-from masl_ros.store import RunConfigMismatch, TrialStore
+from masl_ros.store import RunConfigMismatch, StoreError, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 from masl_ros.tasks import task_names
 from masl_ros.verification import VerifySettings
@@ -30,8 +30,9 @@ _STUDY = valve_body_ga_parameters()
 
 PARAMETERS = (
     ParamSpec('run_id', 'valve_body', 'Run name; restarting with the same id resumes the run.'),
-    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing); '
-              'a relative path is taken from the working directory and logged absolute.'),
+    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing; never '
+              'empty, never a file of another program); a relative path is taken from the '
+              'working directory and logged absolute.'),
     ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).',
               choices=task_names()),
     ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
@@ -104,7 +105,11 @@ class GaDriver(Node):
                                  f'  {error}') from error
         self.model = ModelClient(self, p['model_node'], p['model_timeout_s'], p['run_id'],
                                  lambda: self.store.count(p['run_id']))
-        self.store = TrialStore(absolute_path(p['store_path']))
+        try:
+            self.store = TrialStore(absolute_path(p['store_path']),
+                                    on_busy=self.get_logger().warning)
+        except StoreError as error:
+            raise store_path_error(error) from error
         try:
             self.driver = Driver(self.store, p['run_id'], self.ga_config, self._strategy(),
                                  p['task'], timeout_s=p['attempt_timeout_s'],
@@ -182,6 +187,8 @@ class GaDriver(Node):
                 self.get_logger().warning(f'cell {cell_id!r} left the graph')
 
     def _dispatch(self) -> None:
+        if self.driver.held:
+            self._handle(self.driver.commit_pending())
         if self.driver.done:
             return
         self._discover_cells()
@@ -205,11 +212,18 @@ class GaDriver(Node):
         if not handled.status.counts:
             self.get_logger().info(f'dropped {handled.status.value} result {tuple(key)} '
                                    f'from {msg.cell_id!r}')
-        elif handled.summary is not None:
+        else:
+            self._handle(handled)
+        self._dispatch()  # the cell that answered is free now
+
+    def _handle(self, handled) -> None:
+        if handled.held:
+            self.get_logger().error(f'{handled.held} result(s) held in memory until the '
+                                    f'store takes them: {handled.store_error}')
+        if handled.summary is not None:
             self._on_generation(handled.summary)
         elif handled.verdict is not None:
             self._on_verdict(handled.verdict)
-        self._dispatch()  # the cell that answered is free now
 
     def _on_generation(self, summary) -> None:
         best = summary.best_clan
