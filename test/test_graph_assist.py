@@ -62,3 +62,17 @@ def test_an_assisted_run_is_reproducible_whichever_cell_answers_first(ros_domain
             assert {a.cell_id for a in driver.store.attempts('model_ranked')} == {
                 'cell_1', 'cell_2'}
     assert plans[0] == plans[1]
+
+
+def test_a_quality_gated_first_generation_asks_the_model_not_a_missing_ga(in_process, tmp_path):
+    # With no warm-up, generation 0 is planned while the driver is being built: the quality
+    # reference is then the grandparent (the GA's best before any generation).
+    driver = in_process.add(GaDriver, parameters={
+        **SMALL_RUN, 'store_path': str(tmp_path / 'trials.db'), 'run_id': 'gated_at_once',
+        'assist': 'quality_gated', 'warmup_generations': 0, 'model_timeout_s': 0.2,
+        'cells': ['nobody']})
+    notes = {trial.note for trial in driver.ga.plan if trial.member > 0}
+    assert len(notes) == 1
+    note = notes.pop()
+    assert 'AttributeError' not in note
+    assert 'model quality unavailable' in note and 'is not on the graph' in note

@@ -110,6 +110,10 @@ class GaDriver(Node):
                                     on_busy=self.get_logger().warning)
         except StoreError as error:
             raise store_path_error(error) from error
+        self.ga = None   # the Driver plans the first generation while it is built
+        if p['assist'] != 'none' and not self.model.wait_for_services(p['model_timeout_s']):
+            self.get_logger().warning(f'{p["model_node"]} is not on the graph after '
+                                      f'{p["model_timeout_s"]} s; planning without it')
         try:
             self.driver = Driver(self.store, p['run_id'], self.ga_config, self._strategy(),
                                  p['task'], timeout_s=p['attempt_timeout_s'],
@@ -141,9 +145,13 @@ class GaDriver(Node):
                                p['warmup_generations'])
         if p['assist'] == 'quality_gated':
             return QualityGated(self.model.predict_scores,
-                                lambda: self.model.quality(self.ga.best_genes),
+                                lambda: self.model.quality(self._quality_reference()),
                                 p['candidate_pool'], p['warmup_generations'], p['min_random'])
         return Unassisted()
+
+    def _quality_reference(self):
+        """Return the GA's best genes, the grandparent while the GA is being built."""
+        return self.ga_config.grandparent if self.ga is None else self.ga.best_genes
 
     def _verify_settings(self):
         p = self.config

@@ -1,6 +1,7 @@
 """The GA driver's side of the model node: its predict and quality services as plain calls."""
 
 import threading
+import time
 from typing import Callable
 
 import numpy as np
@@ -31,6 +32,14 @@ class ModelClient:
         self.timeout_s = timeout_s
         self.run_id = run_id
         self.committed = committed
+
+    def wait_for_services(self, timeout_s: float) -> bool:
+        """Wait until the model's services are on the graph; False after ``timeout_s``."""
+        deadline = time.monotonic() + timeout_s
+        for client in (self._predict, self._quality):
+            if not client.wait_for_service(max(deadline - time.monotonic(), 0.0)):
+                return False
+        return True
 
     def predict_scores(self, candidates: np.ndarray) -> np.ndarray:
         """Return the model's predicted Eq. (3) score of each candidate (rows)."""
