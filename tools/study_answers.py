@@ -368,14 +368,15 @@ def plot(summary, arms, path):
                     label=f'{arm}: answer, held out')
         gx = [g['attempts'] for g in rs[0]['ga_curve']]
         gy = np.array([[g['best_clan_time_s'] for g in r['ga_curve']] for r in rs])
-        ax.plot(gx, gy.mean(axis=0), color=colour, linestyle=':', label=f'{arm}: GA self-estimate')
+        ax.plot(gx, gy.mean(axis=0), color=colour, linestyle=':',
+                label=f'{arm}: GA self-estimate (x: GA attempts)')
     ax.axhline(runs[0]['grandparent']['expected_time_s'], color='k', linestyle='--',
                label='grandparent, held out')
     ax.set_xlabel('attempts (search + verification)')
     ax.set_ylabel('expected time (s), failure = t_max')
     ax.set_title(f"{summary['study']}: the delivered answer on {summary['held_out_seeds']} "
                  'held-out offsets (mean +- SE over seeds)')
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc='lower left')
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
