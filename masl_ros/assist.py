@@ -75,6 +75,26 @@ class ChildStrategy(abc.ABC):
     def _choose_assisted(self, parent, sigma, n_children, space, rng) -> ChildChoice:
         """Choose children after the warm-up."""
 
+    def pool_size(self, generation: int) -> int:
+        """
+        Return how many extra candidates an optimizer draws for the model in ``generation``.
+
+        For optimizers that draw candidates themselves (``masl_ros.optimizers``): it
+        depends on the generation only, never on the model, so a resumed run draws alike.
+        """
+        return 0
+
+    def choose_from(self, generation: int, fresh: np.ndarray, pool: np.ndarray,
+                    use_model: bool = True) -> ChildChoice:
+        """
+        Return ``len(fresh)`` children from an optimizer's own draws.
+
+        ``fresh`` are its ``K`` unassisted candidates, ``pool`` its ``pool_size`` extra
+        ones for the model to rank. ``use_model`` False (a generation whose plan is stored)
+        returns ``fresh`` without asking the model.
+        """
+        return ChildChoice(np.asarray(fresh, dtype=float), (RANDOM,) * len(fresh))
+
     @abc.abstractmethod
     def describe(self) -> dict:
         """JSON-able identity of the strategy (stored with the run's config)."""
@@ -119,6 +139,22 @@ class ModelRanked(ChildStrategy):
         return ChildChoice(_top(candidates, scores, n_children), (MODEL,) * n_children,
                            f'top {n_children} of {self.candidate_pool} candidates ranked by '
                            f'the model')
+
+    def pool_size(self, generation):
+        return self.candidate_pool if generation >= self.warmup_generations else 0
+
+    def choose_from(self, generation, fresh, pool, use_model=True):
+        n_children = len(fresh)
+        if not use_model or len(pool) == 0:
+            return super().choose_from(generation, fresh, pool)
+        if len(pool) < n_children:
+            raise ValueError(f'candidate_pool ({len(pool)}) must be >= the number of '
+                             f'children K ({n_children})')
+        scores, why = _predict(self.predict_scores, pool)
+        if scores is None:
+            return ChildChoice(fresh, (RANDOM,) * n_children, why)
+        return ChildChoice(_top(pool, scores, n_children), (MODEL,) * n_children,
+                           f'top {n_children} of {len(pool)} candidates ranked by the model')
 
     def describe(self):
         return {'strategy': 'model_ranked', 'candidate_pool': self.candidate_pool,
@@ -172,6 +208,31 @@ class QualityGated(ChildStrategy):
         ranked = _top(candidates, scores, n_model)
         fresh = space.mutate(parent, sigma, n_children - n_model, rng)
         return ChildChoice(np.vstack([ranked, fresh]),
+                           (MODEL,) * n_model + (RANDOM,) * (n_children - n_model), note)
+
+    def pool_size(self, generation):
+        return self.candidate_pool if generation >= self.warmup_generations else 0
+
+    def choose_from(self, generation, fresh, pool, use_model=True):
+        n_children = len(fresh)
+        if not use_model or len(pool) == 0:
+            return super().choose_from(generation, fresh, pool)
+        try:
+            quality = self.quality()
+        except Exception as exc:  # unknown quality: trust the model with nothing
+            quality, why = None, f'model quality unavailable ({type(exc).__name__}: {exc})'
+        else:
+            why = 'model quality unknown'
+        if quality is None or not math.isfinite(quality):
+            return ChildChoice(fresh, (RANDOM,) * n_children, why + '; unassisted children')
+        n_model = min(self.model_slots(quality, n_children), len(pool))
+        note = f'Q={quality:.3f}: {n_model} of {n_children} children ranked by the model'
+        if n_model == 0:
+            return ChildChoice(fresh, (RANDOM,) * n_children, note)
+        scores, why = _predict(self.predict_scores, pool)
+        if scores is None:
+            return ChildChoice(fresh, (RANDOM,) * n_children, why)
+        return ChildChoice(np.vstack([_top(pool, scores, n_model), fresh[:n_children - n_model]]),
                            (MODEL,) * n_model + (RANDOM,) * (n_children - n_model), note)
 
     def describe(self):

@@ -14,6 +14,12 @@ LCB = 'lcb'         # pooled, ranked by mean - z * SE
 RACING = 'racing'   # pooled, adaptive repeats: members clearly behind stop early
 SELECTIONS = (PAPER, POOLED, LCB, RACING)
 
+CLAN_GA = 'clan_ga'       # the paper's clan GA (masl_ros.ga, masl_ros.racing)
+RANDOM_SEARCH = 'random'  # uniform random search (masl_ros.optimizers.random_search)
+TPE = 'tpe'               # Optuna's TPESampler (masl_ros.optimizers.tpe)
+CMAES = 'cmaes'           # the cmaes library's CMA, one per clan (masl_ros.optimizers.cmaes)
+OPTIMIZERS = (CLAN_GA, RANDOM_SEARCH, TPE, CMAES)
+
 
 class ConfigError(ValueError):
     """Inconsistent GA parameters; ``problems`` lists every one found, not only the first."""
@@ -118,6 +124,11 @@ class GAConfig:
     compares their mean; ``'lcb'`` pools too and compares lower confidence bounds, mean
     score minus ``lcb_z`` standard errors; ``'racing'`` pools and spends the clan's
     ``(K + 1) R`` attempts adaptively (``masl_ros.racing``; docs/genes.md).
+
+    ``optimizer`` is what proposes the candidates (``OPTIMIZERS``; docs/search.md): the clan
+    GA, or random search, Optuna's TPE or CMA-ES over the same gene space, repeats and
+    budget (``masl_ros.optimizers``). ``selection`` other than the paper's, ``lcb_z``,
+    ``lambda_s`` and ``lambda_f`` are the clan GA's; CMA-ES needs ``n_children >= 2``.
     """
 
     lo: np.ndarray
@@ -138,6 +149,7 @@ class GAConfig:
     common_offsets: bool = False
     selection: str = 'paper'
     lcb_z: float = 1.0
+    optimizer: str = CLAN_GA
 
     def __post_init__(self):
         problems = []
@@ -156,6 +168,7 @@ class GAConfig:
         if not isinstance(self.common_offsets, bool):
             problems.append(f'common_offsets must be true or false, got {self.common_offsets!r}')
         problems += _selection_problems(self.selection, self.lcb_z)
+        problems += _optimizer_problems(self)
         problems += _rate_problems(self.lambda_s, self.lambda_f)
         problems += score_problems(self.beta, self.t_max_s, self.f_max_n)
         if problems:
@@ -183,9 +196,10 @@ class GAConfig:
         """
         Return plain JSON-able values (lists for vectors), e.g. for the trial store.
 
-        ``common_offsets`` appears only when True, ``selection`` only when not the paper's
-        and ``lcb_z`` only with ``'lcb'``: a paper-protocol run draws exactly what it drew
-        before the options existed, so its stored config (and resume) is unchanged.
+        ``common_offsets`` appears only when True, ``selection`` only when not the paper's,
+        ``lcb_z`` only with ``'lcb'`` and ``optimizer`` only when not the clan GA: a
+        paper-protocol run draws exactly what it drew before the options existed, so its
+        stored config (and resume) is unchanged.
         """
         out = {}
         for f in fields(self):
@@ -197,6 +211,8 @@ class GAConfig:
             del out['selection']
         if self.selection not in (LCB, RACING):
             del out['lcb_z']
+        if self.optimizer == CLAN_GA:
+            del out['optimizer']
         return out
 
     @classmethod
@@ -241,6 +257,21 @@ def _selection_problems(selection, lcb_z):
     if not (isinstance(lcb_z, (int, float)) and not isinstance(lcb_z, bool)
             and math.isfinite(lcb_z) and lcb_z >= 0):
         problems.append(f'lcb_z must be a finite number >= 0, got {lcb_z!r}')
+    return problems
+
+
+def _optimizer_problems(config):
+    if config.optimizer not in OPTIMIZERS:
+        return [f'optimizer must be one of {", ".join(OPTIMIZERS)}, got {config.optimizer!r}']
+    problems = []
+    if config.optimizer != CLAN_GA and config.selection != PAPER:
+        problems.append(f'selection {config.selection!r} is a clan-GA option; optimizer '
+                        f'{config.optimizer!r} judges each candidate on its R-attempt mean '
+                        f'(leave selection at {PAPER!r})')
+    if config.optimizer == CMAES and isinstance(config.n_children, int) \
+            and config.n_children < 2:
+        problems.append(f'optimizer cmaes needs n_children >= 2 (its population), got '
+                        f'{config.n_children}')
     return problems
 
 

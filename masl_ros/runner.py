@@ -16,17 +16,15 @@ import numpy as np
 from masl_ros.assist import Unassisted
 from masl_ros.dispatch import Dispatcher, ResultStatus
 from masl_ros.ga import ClanGA
-from masl_ros.gene_space import RACING
-from masl_ros.racing import RacingGA
+from masl_ros.optimizers import new_optimizer
 from masl_ros.store import StoreError
 from masl_ros.verification import (candidate_set, is_verification_id, MODEL_BEST,
                                    parse_verification_id, Verification)
 
 
 def new_ga(config, run_id: str, strategy=None, planned=None) -> ClanGA:
-    """Return the GA of ``config``: the clan GA, or its racing variant."""
-    ga_class = RacingGA if config.selection == RACING else ClanGA
-    return ga_class(config, run_id, strategy, planned=planned)
+    """Return the optimizer of ``config``: the clan GA, its racing variant, or another one."""
+    return new_optimizer(config, run_id, strategy, planned)
 
 
 def run_config(config, strategy, verify=None) -> dict:

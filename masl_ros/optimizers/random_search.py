@@ -1,0 +1,34 @@
+"""
+Uniform random search over the gene space: the baseline any optimizer must beat.
+
+Each generation draws ``n_clans x (K + 1)`` candidates uniformly in ``[lo, hi]`` on the
+search dimensions, from one generator per generation (seed key ``(4, generation)``); the
+first candidate of the run (generation 0, clan 0, member 0) is the grandparent. No model
+assistance: ranking random draws by the model would make it a model-based search, not the
+baseline.
+"""
+
+import numpy as np
+
+from masl_ros.assist import RANDOM
+from masl_ros.gene_space import RANDOM_SEARCH
+from masl_ros.optimizers.base import BestSoFar
+
+RANDOM_KEY = 4
+
+
+class RandomSearch(BestSoFar):
+    """Random search behind the clan GA's ask/tell interface; clan answers: best so far."""
+
+    name = RANDOM_SEARCH
+
+    def _propose(self, use_model):
+        c = self.config
+        n = c.n_clans * (c.n_children + 1)
+        rng = np.random.default_rng(np.random.SeedSequence(
+            c.seed, spawn_key=(RANDOM_KEY, self.generation)))
+        values = rng.uniform(c.lo[self.dims], c.hi[self.dims], size=(n, len(self.dims)))
+        genes = np.array([self.genes_of(v) for v in values])
+        if self.generation == 0:
+            genes[0] = c.grandparent
+        return genes, (RANDOM,) * n, ('',) * n
