@@ -25,3 +25,19 @@ def cliff(attempt):
     if rng.uniform() < failure_probability(x):
         return AttemptResult(Outcome.FORCE_LIMIT, time_s=0.1)
     return AttemptResult(Outcome.SUCCESS, time_s=max(0.05, 3.0 - 2.0 * x + rng.normal(0, 0.3)))
+
+
+BOWL_OPTIMUM = np.array([0.7, 0.3])
+
+
+def bowl_true_time_s(genes):
+    """Return the exact expected time of the bowl: 1 s at (0.7, 0.3), 5 s at (0.2, 0.8)."""
+    genes = np.asarray(genes, dtype=float)
+    return 1.0 + 8.0 * float(np.sum((genes[:2] - BOWL_OPTIMUM) ** 2))
+
+
+def bowl(attempt):
+    """Evaluate one attempt of a smooth 2-gene bowl with noise of 0.5 s; it never fails."""
+    rng = np.random.default_rng(attempt.seed)
+    time_s = bowl_true_time_s(attempt.genes) + rng.normal(0.0, 0.5)
+    return AttemptResult(Outcome.SUCCESS, time_s=max(0.05, time_s))

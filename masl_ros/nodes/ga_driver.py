@@ -10,13 +10,14 @@ from std_msgs.msg import Float64MultiArray
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
 from masl_ros.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.ga import AttemptKey
-from masl_ros.gene_space import ConfigError, GAConfig, SELECTIONS
+from masl_ros.gene_space import CLAN_GA, ConfigError, GAConfig, OPTIMIZERS, SELECTIONS
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
+from masl_ros.optimizers import assist_applies
 from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
 from masl_ros.store import RunConfigMismatch, StoreError, TrialStore
@@ -51,6 +52,10 @@ PARAMETERS = (
     ParamSpec('t_max_s', 10.0, 'Time that scores 0, Eq. (3), s.', 1e-3, 1e4),
     ParamSpec('f_max_n', 50.0, 'Mean force that scores 0, Eq. (3), N.', 1e-3, 1e4),
     ParamSpec('seed', 0, 'Seed of every random draw of the run.', minimum=0, maximum=2**31 - 1),
+    ParamSpec('optimizer', CLAN_GA, 'What proposes the candidates, over the same genes, '
+              'repeats, budget and verification: the clan GA, uniform random search, '
+              "Optuna's TPE, or CMA-ES from the grandparent (docs/search.md). Model "
+              'assistance applies to clan_ga and cmaes.', choices=OPTIMIZERS),
     ParamSpec('common_offsets', False, 'All members of a clan-generation get the same offsets.'),
     ParamSpec('selection', 'paper', "How a clan's winner is chosen: this generation's means "
               "(paper), a parent's pooled attempts (pooled), or pooled lower bounds (lcb).",
@@ -88,11 +93,11 @@ PARAMETERS = (
 # Parameters that are GAConfig fields of the same name (the bounds are gene_lo, gene_hi).
 GA_PARAMETERS = ('mutable', 'sigma0', 'grandparent', 'n_clans', 'n_children', 'n_repeats',
                  'n_generations', 'lambda_s', 'lambda_f', 'beta', 't_max_s', 'f_max_n', 'seed',
-                 'common_offsets', 'selection', 'lcb_z')
+                 'common_offsets', 'selection', 'lcb_z', 'optimizer')
 
 
 class GaDriver(Node):
-    """Feeds the clan GA with results as they arrive; every attempt is committed first."""
+    """Feeds the optimizer (default: the clan GA) with results as they arrive, committed first."""
 
     def __init__(self, **kwargs):
         super().__init__('ga_driver', **kwargs)
@@ -103,6 +108,10 @@ class GaDriver(Node):
         except ConfigError as error:
             raise ParameterError(f'inconsistent GA parameters for {self.get_name()}:\n'
                                  f'  {error}') from error
+        if p['assist'] != 'none' and not assist_applies(p['optimizer']):
+            raise ParameterError(f'assist {p["assist"]!r} does not apply to optimizer '
+                                 f'{p["optimizer"]!r} (docs/search.md); use assist none, or '
+                                 f'optimizer clan_ga or cmaes')
         self.model = ModelClient(self, p['model_node'], p['model_timeout_s'], p['run_id'],
                                  lambda: self.store.count(p['run_id']))
         try:
