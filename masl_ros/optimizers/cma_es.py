@@ -42,11 +42,14 @@ class CMAESearch(BatchOptimizer):
     def _prepare(self, config):
         self._scale = config.sigma0[self.dims]
         lo, hi = config.lo[self.dims] / self._scale, config.hi[self.dims] / self._scale
-        self.es = [cmaes.CMA(mean=config.grandparent[self.dims] / self._scale, sigma=1.0,
-                             bounds=np.column_stack([lo, hi]),
-                             seed=derived_seed(config.seed, CMA_KEY, clan),
-                             population_size=config.n_children)
-                   for clan in range(config.n_clans)]
+        # A population under 4 has one parent (mu_eff 1): the library divides by its
+        # rank-mu rate 0 on the way to a finite minimum; the inf it passes is harmless.
+        with np.errstate(divide='ignore'):
+            self.es = [cmaes.CMA(mean=config.grandparent[self.dims] / self._scale, sigma=1.0,
+                                 bounds=np.column_stack([lo, hi]),
+                                 seed=derived_seed(config.seed, CMA_KEY, clan),
+                                 population_size=config.n_children)
+                       for clan in range(config.n_clans)]
 
     def mean_genes(self, clan: int) -> np.ndarray:
         """Return clan ``clan``'s distribution mean as genes (in bounds)."""

@@ -1,0 +1,60 @@
+"""The other optimizers over real DDS: the installed ga_driver survives kill -9 with each."""
+
+import dataclasses
+import signal
+
+import pytest
+from test_graph_driver import committed, ga_config, small_run, TASK
+
+from masl_ros.nodes.graph import wait_until
+from masl_ros.runner import run
+from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
+from masl_ros.verification import VerifySettings
+
+pytestmark = [pytest.mark.graph, pytest.mark.physics]
+
+# Every column of an attempt but the cell that ran it and when (sent_at, received_at).
+CELL_ID, SENT_AT, RECEIVED_AT = 10, 19, 20
+
+
+def planned_and_measured(rows: dict) -> dict:
+    return {key: tuple(v for i, v in enumerate(row) if i not in (CELL_ID, SENT_AT, RECEIVED_AT))
+            for key, row in rows.items()}
+
+
+@pytest.mark.parametrize('optimizer', ['cmaes', 'tpe'])
+def test_a_driver_killed_mid_run_resumes_to_the_uninterrupted_attempts_and_verdict(
+        processes, tmp_path, optimizer):
+    processes.start('cell_1', 'controller', namespace='/cell_1')
+    overrides = small_run(n_children=3, n_generations=3, seed=4, verify_repeats=3)
+    config = dataclasses.replace(ga_config(overrides), optimizer=optimizer)
+    store_path = str(tmp_path / 'trials.db')
+    parameters = {'run_id': optimizer, 'store_path': store_path, 'exit_when_done': True,
+                  'optimizer': optimizer, **overrides}
+    processes.start('driver', 'ga_driver', parameters=parameters)
+    wait_until(lambda: len(committed(store_path, optimizer)) >= config.n_attempts // 3,
+               180.0, 'a third of the attempts committed')
+    processes.stop('driver', signal.SIGKILL)
+    before_kill = committed(store_path, optimizer)
+    assert 0 < len(before_kill) < config.n_attempts
+
+    resumed = processes.start('driver_resumed', 'ga_driver', parameters=parameters)
+    wait_until(lambda: resumed.poll() is not None, 240.0, 'the resumed driver to exit')
+    assert resumed.returncode == 0, open(processes.log_path('driver_resumed')).read()
+    after = committed(store_path, optimizer)
+    assert {key: after[key] for key in before_kill} == before_kill   # none lost or re-run
+
+    cell = Cell(task=TASK)
+    try:
+        with TrialStore(tmp_path / 'reference.db') as reference_store:
+            reference = run(reference_store, optimizer, config,
+                            lambda attempt: cell.run_attempt(attempt.genes, attempt.seed),
+                            task=TASK, verify=VerifySettings(repeats=3)).driver
+    finally:
+        cell.close()
+    assert planned_and_measured(after) == planned_and_measured(
+        committed(tmp_path / 'reference.db', optimizer))
+    with TrialStore(store_path) as store:
+        assert store.verdicts(optimizer)[-1] == reference.verdict.to_dict()
+    assert 'complete: answer' in open(processes.log_path('driver_resumed')).read()
