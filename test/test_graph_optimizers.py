@@ -6,7 +6,9 @@ import signal
 import pytest
 from test_graph_driver import committed, ga_config, small_run, TASK
 
+from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import wait_until
+from masl_ros.nodes.parameters import ParameterError
 from masl_ros.runner import run
 from masl_ros.sim.cell import Cell
 from masl_ros.store import TrialStore
@@ -23,7 +25,7 @@ def planned_and_measured(rows: dict) -> dict:
             for key, row in rows.items()}
 
 
-@pytest.mark.parametrize('optimizer', ['cmaes', 'tpe'])
+@pytest.mark.parametrize('optimizer', ['cmaes', 'tpe', 'random'])
 def test_a_driver_killed_mid_run_resumes_to_the_uninterrupted_attempts_and_verdict(
         processes, tmp_path, optimizer):
     processes.start('cell_1', 'controller', namespace='/cell_1')
@@ -58,3 +60,17 @@ def test_a_driver_killed_mid_run_resumes_to_the_uninterrupted_attempts_and_verdi
     with TrialStore(store_path) as store:
         assert store.verdicts(optimizer)[-1] == reference.verdict.to_dict()
     assert 'complete: answer' in open(processes.log_path('driver_resumed')).read()
+
+
+@pytest.mark.parametrize('overrides, words', [
+    ({'optimizer': 'bayes'}, "optimizer: 'bayes' is not one of clan_ga, random, tpe, cmaes"),
+    ({'optimizer': 'tpe', 'assist': 'model_ranked'},
+     "assist 'model_ranked' does not apply to optimizer 'tpe'"),
+    ({'optimizer': 'random', 'selection': 'lcb'}, "selection 'lcb' is a clan-GA option"),
+], ids=['unknown', 'assist-tpe', 'selection-random'])
+def test_the_driver_refuses_an_optimizer_it_cannot_run_as_asked(
+        in_process, tmp_path, overrides, words):
+    store_path = tmp_path / 'trials.db'
+    with pytest.raises(ParameterError, match=words):
+        in_process.add(GaDriver, parameters={'store_path': str(store_path), **overrides})
+    assert not store_path.exists()
