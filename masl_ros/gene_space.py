@@ -168,7 +168,7 @@ class GAConfig:
         if not isinstance(self.common_offsets, bool):
             problems.append(f'common_offsets must be true or false, got {self.common_offsets!r}')
         problems += _selection_problems(self.selection, self.lcb_z)
-        problems += _optimizer_problems(self)
+        problems += _optimizer_problems(self, mutable, sigma0)
         problems += _rate_problems(self.lambda_s, self.lambda_f)
         problems += score_problems(self.beta, self.t_max_s, self.f_max_n)
         if problems:
@@ -260,10 +260,14 @@ def _selection_problems(selection, lcb_z):
     return problems
 
 
-def _optimizer_problems(config):
+def _optimizer_problems(config, mutable, sigma0):
     if config.optimizer not in OPTIMIZERS:
         return [f'optimizer must be one of {", ".join(OPTIMIZERS)}, got {config.optimizer!r}']
     problems = []
+    if config.optimizer != CLAN_GA and mutable is not None and sigma0 is not None \
+            and len(mutable) == len(sigma0) and not np.any(mutable & (sigma0 > 0.0)):
+        problems.append(f'optimizer {config.optimizer!r} searches the mutable genes with '
+                        f'sigma0 > 0, and there are none')
     if config.optimizer != CLAN_GA and config.selection != PAPER:
         problems.append(f'selection {config.selection!r} is a clan-GA option; optimizer '
                         f'{config.optimizer!r} judges each candidate on its R-attempt mean '

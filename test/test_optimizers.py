@@ -202,7 +202,8 @@ def test_the_clan_ga_stays_the_default_and_stores_the_config_it_stored_before():
 @pytest.mark.parametrize('overrides, words', [
     ({'optimizer': 'bayes'}, 'optimizer must be one of'),
     ({'optimizer': 'tpe', 'selection': 'lcb'}, 'clan-GA option'),
-    ({'optimizer': 'cmaes', 'n_children': 1}, 'n_children >= 2')])
+    ({'optimizer': 'cmaes', 'n_children': 1}, 'n_children >= 2'),
+    ({'optimizer': 'random', 'mutable': [False, False, True, False]}, 'there are none')])
 def test_optimizer_options_are_checked(overrides, words):
     with pytest.raises(ConfigError, match=words):
         bowl_config(**{'optimizer': 'clan_ga', **overrides})

@@ -50,6 +50,11 @@ STUDIES = {
     # verification after generations 3, 7, 11 (<= 3 candidates x 20).
     'puzzle_2param': {'params': 'params/pentagon_puzzle_2param.yaml', 'n_generations': 12,
                       'verify': VerifySettings(repeats=20, every=4), 'hidden': (10,)},
+    # Issue 11's short comparison: 2 clans x 6 x 3 repeats x 10 generations = 360 GA
+    # attempts, verification at the end (<= 4 candidates x 20): <= 440 attempts in all.
+    'valve_body_440': {'params': 'params/valve_body.yaml', 'n_generations': 10,
+                       'ga': {'n_clans': 2, 'n_children': 5, 'n_repeats': 3},
+                       'verify': VerifySettings(repeats=20), 'hidden': (20,)},
 }
 # The arms: GA options on top of the study file; assistance; the score's weights.
 ARMS = {
@@ -66,6 +71,11 @@ ARMS = {
     'robust_gentle': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
                       'beta': 0.8, 'f_max_n': 20.0},
     'paper_gentle': {'beta': 0.8, 'f_max_n': 20.0},
+    # Issue 11: the other optimizers over the same genes, repeats, budget and verification.
+    'random': {'optimizer': 'random'},
+    'tpe': {'optimizer': 'tpe'},
+    'cmaes': {'optimizer': 'cmaes'},
+    'cmaes_model_ranked': {'optimizer': 'cmaes', 'assist': 'model_ranked'},
 }
 HELD_OUT_ROOT = 0
 
@@ -107,7 +117,8 @@ def arm_setup(study, arm, seed):
     options = dict(ARMS[arm])
     assist = options.pop('assist', 'none')
     params = study_parameters(os.path.join(TOP, spec['params']))
-    params = {**params, 'assist': 'none', 'n_generations': spec['n_generations']}
+    params = {**params, 'assist': 'none', 'n_generations': spec['n_generations'],
+              **spec.get('ga', {})}
     config = GAConfig.from_dict({**ga_config(params, seed).to_dict(), **options})
     return config, assist, params
 
