@@ -232,7 +232,9 @@ class QualityGated(ChildStrategy):
         scores, why = _predict(self.predict_scores, pool)
         if scores is None:
             return ChildChoice(fresh, (RANDOM,) * n_children, why)
-        return ChildChoice(np.vstack([_top(pool, scores, n_model), fresh[:n_children - n_model]]),
+        # The model's picks take the first slots; the others keep their own draws (so a
+        # resumed run, which draws alike without the model, finds them where they were).
+        return ChildChoice(np.vstack([_top(pool, scores, n_model), fresh[n_model:]]),
                            (MODEL,) * n_model + (RANDOM,) * (n_children - n_model), note)
 
     def describe(self):

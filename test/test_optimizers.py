@@ -159,6 +159,25 @@ def test_cma_ranks_the_models_top_children_from_its_own_samples_and_resumes_alik
     assert bowl_true_time_s(whole.ga.best_genes) <= bowl_true_time_s(unassisted.best_genes)
 
 
+def test_a_quality_gated_cma_run_resumes_alike(tmp_path):
+    def prefer_optimum(genes):
+        return -np.sum((np.asarray(genes)[:, :2] - [0.7, 0.3]) ** 2, axis=1)
+
+    strategy = QualityGated(prefer_optimum, lambda: 0.5, candidate_pool=30,
+                            warmup_generations=1)
+    config = bowl_config('cmaes', n_generations=3)
+    with TrialStore(tmp_path / 'trials.db', synchronous='NORMAL') as store:
+        whole = run(store, 'whole', config, bowl, strategy)
+        for after in (30, 40):
+            with pytest.raises(Crash):
+                run(store, f'cut{after}', config, crashing(bowl, after), strategy)
+            resumed = run(store, f'cut{after}', config, bowl, strategy)
+            assert history(resumed.ga) == history(whole.ga)
+        origins = [t.origin for t in sorted(store.load_plan('whole').values(),
+                                            key=lambda t: t.trial_id) if t.generation == 2]
+    assert origins.count(MODEL) == 2 * 3 and origins.count('random') == 2 * 3
+
+
 def test_quality_gated_cma_gives_the_model_its_share_and_falls_back_without_a_model():
     def broken(genes):
         raise TimeoutError('no model')
