@@ -188,13 +188,15 @@ class QualityGated(ChildStrategy):
         q = min(max(float(quality), 0.0), 1.0)
         return max(0, min(n_children - self.min_random, math.floor(q * n_children + 0.5)))
 
-    def _choose_assisted(self, parent, sigma, n_children, space, rng):
+    def _read_quality(self):
+        """Return ``(Q, why)``: Q None (or not finite) when it is unknown, and why."""
         try:
-            quality = self.quality()
+            return self.quality(), 'model quality unknown'
         except Exception as exc:  # unknown quality: trust the model with nothing
-            quality, why = None, f'model quality unavailable ({type(exc).__name__}: {exc})'
-        else:
-            why = 'model quality unknown'
+            return None, f'model quality unavailable ({type(exc).__name__}: {exc})'
+
+    def _choose_assisted(self, parent, sigma, n_children, space, rng):
+        quality, why = self._read_quality()
         if quality is None or not math.isfinite(quality):
             return _random(parent, sigma, n_children, space, rng, why + '; unassisted children')
         n_model = min(self.model_slots(quality, n_children), self.candidate_pool)
@@ -217,12 +219,7 @@ class QualityGated(ChildStrategy):
         n_children = len(fresh)
         if not use_model or len(pool) == 0:
             return super().choose_from(generation, fresh, pool)
-        try:
-            quality = self.quality()
-        except Exception as exc:  # unknown quality: trust the model with nothing
-            quality, why = None, f'model quality unavailable ({type(exc).__name__}: {exc})'
-        else:
-            why = 'model quality unknown'
+        quality, why = self._read_quality()
         if quality is None or not math.isfinite(quality):
             return ChildChoice(fresh, (RANDOM,) * n_children, why + '; unassisted children')
         n_model = min(self.model_slots(quality, n_children), len(pool))
