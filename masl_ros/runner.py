@@ -19,7 +19,7 @@ from masl_ros.ga import ClanGA
 from masl_ros.optimizers import new_optimizer
 from masl_ros.store import StoreError
 from masl_ros.verification import (candidate_set, is_verification_id, MODEL_BEST,
-                                   parse_verification_id, Verification)
+                                   parse_verification_id, PREVIOUS_ANSWER, Verification)
 
 
 def new_ga(config, run_id: str, strategy=None, planned=None) -> ClanGA:
@@ -35,7 +35,7 @@ def run_config(config, strategy, verify=None) -> dict:
     """
     stored = {'ga': config.to_dict(), 'assist': strategy.describe()}
     if verify is not None:
-        stored['verify'] = dataclasses.asdict(verify)
+        stored['verify'] = verify.to_dict()
     return stored
 
 
@@ -202,13 +202,14 @@ class Driver:
             verdict = self.verifications[generation].tell(attempt.key, result)
             if verdict is not None:
                 self.store.save_verdict(self.run_id, generation, verdict.to_dict())
+                self._start_due()
             return Handled(verdict=verdict)
         summary = self.ga.tell(attempt.key, result)
         self.dispatcher.submit(self.ga.new_attempts())   # a racing round that just opened
         if summary is not None:
             if summary.generation in self._points:
-                self.dispatcher.submit(
-                    self._start_verification(summary.generation).pending_attempts())
+                self._due.append(summary.generation)
+                self._start_due()
             self._queue_generation()
         return Handled(summary=summary)
 
@@ -231,8 +232,16 @@ class Driver:
         if planned:
             return Verification(*common, stored_trials=planned, rank=self._rank)
         parents = [clan.best_genes for clan in self.ga.history[generation].clans]
-        labels, genes = candidate_set(config.grandparent, parents, self._model_best())
+        labels, genes = candidate_set(config.grandparent, parents,
+                                      self._previous_answer() + self._model_best())
         return Verification(*common, labels=labels, genes=genes, rank=self._rank)
+
+    def _previous_answer(self) -> list:
+        """Return ``[(PREVIOUS_ANSWER, genes)]`` when kept and recommended, else []."""
+        verdict = self.verdict
+        if not self.verify.keep_answer or verdict is None or not verdict.recommended:
+            return []
+        return [(PREVIOUS_ANSWER, verdict.answer_genes)]
 
     def _model_best(self) -> list:
         """Return ``[(MODEL_BEST, genes)]``: the logged sequence the model rates best, or []."""
@@ -248,28 +257,46 @@ class Driver:
             return []
         return [(MODEL_BEST, logged[int(np.argmax(scores))])]
 
-    def _resume_verifications(self):
-        """Rebuild the verification points the GA has reached, from the store."""
-        if self.verify is None:
-            return
-        planned = {}
-        for trial_id, trial in self.store.load_plan(self.run_id).items():
-            if is_verification_id(trial_id):
-                planned.setdefault(trial.generation, []).append(trial)
-        for generation in self._points:
-            if generation < len(self.ga.history):
-                self._start_verification(generation, planned.get(generation))
-        stored = [a for a in self.store.attempts(self.run_id)
-                  if is_verification_id(a.key.trial_id)]
-        for record in sorted(stored, key=lambda a: (parse_verification_id(a.key.trial_id),
-                                                    a.key.repeat)):
-            self.verifications[parse_verification_id(record.key.trial_id)[0]].tell(
-                record.key, record.result)
-        self.replayed += len(stored)
-        for generation, verification in self.verifications.items():
+    def _start_due(self, planned=None, stored=None):
+        """
+        Start the verification points the GA has reached, in order.
+
+        With ``keep_answer`` a point waits for the previous point's verdict (its answer is
+        a candidate). On resume, ``planned`` holds stored plans and ``stored`` stored
+        attempts by point: each point is rebuilt and told its attempts before the next.
+        """
+        planned, stored = planned or {}, stored or {}
+        while self._due:
+            generation = self._due[0]
+            earlier = [g for g in self.verifications if g < generation]
+            if self.verify.keep_answer and earlier and not self.verifications[
+                    max(earlier)].done:
+                return
+            self._due.pop(0)
+            verification = self._start_verification(generation, planned.get(generation))
+            for record in sorted(stored.get(generation, ()), key=lambda a: (
+                    parse_verification_id(a.key.trial_id), a.key.repeat)):
+                verification.tell(record.key, record.result)
+                self.replayed += 1
             if verification.done:   # committed again in case the kill came before it was
                 self.store.save_verdict(self.run_id, generation, verification.verdict.to_dict())
             self.dispatcher.submit(verification.pending_attempts())
+
+    def _resume_verifications(self):
+        """Rebuild the verification points the GA has reached, from the store."""
+        self._due = []
+        if self.verify is None:
+            return
+        planned, stored = {}, {}
+        for trial_id, trial in self.store.load_plan(self.run_id).items():
+            if is_verification_id(trial_id):
+                planned.setdefault(trial.generation, []).append(trial)
+        for record in self.store.attempts(self.run_id):
+            if is_verification_id(record.key.trial_id):
+                generation = parse_verification_id(record.key.trial_id)[0]
+                stored.setdefault(generation, []).append(record)
+        self._due = [g for g in self._points if g < len(self.ga.history)]
+        self._start_due(planned, stored)
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ number of candidates it was picked from); otherwise the grandparent stays the an
 the verdict says why. Ask/tell shaped like ``ga.ClanGA``.
 """
 
+import dataclasses
 from dataclasses import dataclass
 import math
 import re
@@ -26,6 +27,7 @@ VERIFY_KEY = 3
 VERIFY = 'verify'
 GRANDPARENT = 'grandparent'
 MODEL_BEST = 'model best'
+PREVIOUS_ANSWER = 'previous answer'
 _TRIAL_ID = re.compile(r'^v(\d+)-k(\d+)$')
 
 
@@ -55,11 +57,26 @@ def verification_seed(run_seed: int, generation: int, repeat: int) -> int:
 
 @dataclass(frozen=True)
 class VerifySettings:
-    """When to verify, how hard, and how sure the answer must be."""
+    """
+    When to verify, how hard, and how sure the answer must be.
+
+    ``keep_answer``: a point's verification set also holds the answer the last point
+    recommended, so a later point replaces it only with a candidate verified better than
+    the grandparent, or keeps it when it is verified again (False: each point judges the
+    current parents alone, and may fall back to the grandparent).
+    """
 
     repeats: int = 20
     every: int = 0          # also after every ``every`` generations (0: only at the end)
     alpha: float = 0.05
+    keep_answer: bool = False
+
+    def to_dict(self) -> dict:
+        """Return plain values; ``keep_answer`` only when set (earlier runs' configs hold)."""
+        values = dataclasses.asdict(self)
+        if not self.keep_answer:
+            del values['keep_answer']
+        return values
 
     def __post_init__(self):
         for name, minimum in (('repeats', 2), ('every', 0)):
@@ -70,6 +87,9 @@ class VerifySettings:
                                  f'got {value!r}')
         if not (isinstance(self.alpha, (int, float)) and 0.0 < self.alpha < 1.0):
             raise ValueError(f'verify alpha must be in (0, 1), got {self.alpha!r}')
+        if not isinstance(self.keep_answer, bool):
+            raise ValueError(f'verify keep_answer must be true or false, got '
+                             f'{self.keep_answer!r}')
 
     def points(self, n_generations: int) -> tuple:
         """Return the generations after which to verify; the last one always."""

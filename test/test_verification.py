@@ -12,7 +12,7 @@ from masl_ros.store import RunConfigMismatch, TrialStore
 from masl_ros.trial import AttemptResult, Outcome
 from masl_ros.validation import held_out_seeds
 from masl_ros.verification import (candidate_set, GRANDPARENT, judge, MODEL_BEST,
-                                   verification_seed, VERIFY, VerifySettings)
+                                   PREVIOUS_ANSWER, verification_seed, VERIFY, VerifySettings)
 
 CLIFF = GAConfig(lo=[0.0], hi=[1.0], mutable=[True], sigma0=[0.15], grandparent=[0.2],
                  n_clans=4, n_children=10, n_repeats=3, n_generations=6, seed=0)
@@ -195,3 +195,30 @@ def test_a_failed_verification_attempt_counts_as_t_max():
     v.tell(a.key, AttemptResult(Outcome.SUCCESS, 2.0))
     verdict = v.tell(b.key, AttemptResult(Outcome.FORCE_LIMIT, 0.1))
     assert verdict.candidates[0].expected_time_s == pytest.approx(6.0)
+
+
+KEEP = VerifySettings(repeats=20, every=2, keep_answer=True)
+
+
+def test_with_keep_answer_each_point_verifies_the_last_recommended_answer_again(store):
+    verdicts = run(store, 'r', CLIFF, Counting(), verify=KEEP).driver.verifications
+    ordered = [verdicts[g].verdict for g in sorted(verdicts)]
+    followed = [(b, a) for b, a in zip(ordered, ordered[1:]) if b.recommended]
+    assert followed   # the cliff has points that recommend a candidate
+    for before, after in followed:
+        kept = [c for c in after.candidates if np.array_equal(c.genes, before.answer_genes)]
+        assert len(kept) == 1 and PREVIOUS_ANSWER in kept[0].label
+
+
+@pytest.mark.parametrize('crash_after', [CLIFF.n_attempts // 2, CLIFF.n_attempts + 30])
+def test_a_keep_answer_run_resumes_to_the_identical_verdicts(store, crash_after):
+    run(store, 'whole', CLIFF, Counting(), verify=KEEP)
+    with pytest.raises(Crash):
+        run(store, 'cut', CLIFF, Counting(crash_after), verify=KEEP)
+    run(store, 'cut', CLIFF, Counting(), verify=KEEP)
+    assert store.verdicts('cut') == store.verdicts('whole')
+
+
+def test_keep_answer_is_stored_only_when_set():
+    assert 'keep_answer' not in VerifySettings().to_dict()
+    assert KEEP.to_dict()['keep_answer'] is True

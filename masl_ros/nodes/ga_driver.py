@@ -69,6 +69,9 @@ PARAMETERS = (
               'after the last).', minimum=0, maximum=100000),
     ParamSpec('verify_alpha', 0.05, 'One-sided paired test level an answer must beat the '
               'grandparent at (Bonferroni over the candidates).', 1e-6, 0.5),
+    ParamSpec('verify_keep_answer', False, 'Verify the last recommended answer again at each '
+              'point, so it is replaced only by a candidate verified better than the '
+              'grandparent.'),
     ParamSpec('verify_rank', 'verified', 'Rank the verified candidates by their verified '
               'means, or by the model (a denoiser; still verified).',
               choices=('verified', 'model')),
@@ -167,7 +170,8 @@ class GaDriver(Node):
         if p['verify_repeats'] == 0:
             return None
         try:
-            return VerifySettings(p['verify_repeats'], p['verify_every'], p['verify_alpha'])
+            return VerifySettings(p['verify_repeats'], p['verify_every'], p['verify_alpha'],
+                                  p['verify_keep_answer'])
         except ValueError as error:
             raise ParameterError(f'{error} (verify_repeats 0 switches verification off)') \
                 from error
