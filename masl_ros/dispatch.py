@@ -17,6 +17,7 @@ class ResultStatus(enum.Enum):
     LATE = 'late'             # first result, from a cell whose assignment had timed out
     DUPLICATE = 'duplicate'   # the attempt already has a result: drop
     UNKNOWN = 'unknown'       # never submitted here: drop
+    REFUSED = 'refused'       # open, but not from a cell it was sent to or not what was sent
 
     @property
     def counts(self) -> bool:
@@ -36,10 +37,11 @@ class Send:
 
 @dataclass(frozen=True)
 class Receipt:
-    """How a result was matched; ``attempt`` is None for an unknown one."""
+    """How a result was matched; ``attempt`` is None unless it counts, ``reason`` why refused."""
 
     status: ResultStatus
     attempt: object
+    reason: str = ''
 
 
 class Dispatcher:
@@ -51,6 +53,10 @@ class Dispatcher:
     whichever send it answers; every later one is a duplicate. A cell whose send timed
     out is *silent* (dead, or stuck) and gets no new attempt while another cell still
     answers; any result from it makes it a normal cell again.
+
+    Provenance: a result for an open attempt counts only from a cell the attempt was sent
+    to (any of its sends) and only if the caller's ``check`` passes; anything else is
+    refused (``ResultStatus.REFUSED``) and changes nothing but the counts.
     """
 
     def __init__(self, cell_ids=(), timeout_s: float = 60.0):
@@ -63,6 +69,7 @@ class Dispatcher:
         self._avoid = {}          # key -> cell ids that timed out on it
         self._n_sends = {}        # key -> sends so far
         self._current = {}        # key -> cell id of its latest send
+        self._sent_to = {}        # key -> every cell id it was sent to
         self._done = set()
         self._silent = set()      # cells whose last send timed out and that have not answered
         self.counts = dict.fromkeys(ResultStatus, 0)
@@ -117,6 +124,7 @@ class Dispatcher:
             cell_id = next((c for c in free if c not in avoid), free[0])
             self._cells[cell_id] = (key, now_s)
             self._current[key] = cell_id
+            self._sent_to.setdefault(key, set()).add(cell_id)
             self._n_sends[key] += 1
             sends.append(Send(cell_id, self._open[key], now_s, self._n_sends[key]))
         return sends
@@ -129,13 +137,24 @@ class Dispatcher:
             return answering
         return free
 
-    def receive(self, key, cell_id: str) -> Receipt:
+    def receive(self, key, cell_id: str, check=None) -> Receipt:
         """
         Match a result by ``(run_id, trial_id, repeat)``.
 
-        A cell that reports the attempt it was sent becomes free.
+        A cell that reports the attempt it was sent becomes free. For an open attempt,
+        ``check(attempt) -> problem`` (``''`` when the result is what was sent), if given,
+        is asked once the cell is known to have been sent it; a problem refuses the result.
         """
         key = tuple(key)
+        if key in self._open:
+            sent_to = self._sent_to.get(key, set())
+            if cell_id not in sent_to:
+                return self._receipt(ResultStatus.REFUSED, None, (
+                    f'{key} was never sent to cell {cell_id!r} (sent to: '
+                    f'{", ".join(sorted(map(repr, sent_to))) or "no cell yet"})'))
+            problem = check(self._open[key]) if check is not None else ''
+            if problem:
+                return self._receipt(ResultStatus.REFUSED, None, problem)
         self._silent.discard(cell_id)
         send = self._cells.get(cell_id)
         if send is not None and send[0] == key:
@@ -149,13 +168,13 @@ class Dispatcher:
         self._done.add(key)
         if key in self._queue:
             self._queue.remove(key)
-        for name in (self._avoid, self._n_sends, self._current):
+        for name in (self._avoid, self._n_sends, self._current, self._sent_to):
             name.pop(key, None)
         return self._receipt(status, attempt)
 
-    def _receipt(self, status, attempt):
+    def _receipt(self, status, attempt, reason=''):
         self.counts[status] += 1
-        return Receipt(status, attempt)
+        return Receipt(status, attempt, reason)
 
     def _expire(self, now_s):
         for cell_id, send in self._cells.items():

@@ -66,6 +66,23 @@ def check_result(result) -> None:
                              f'got {value!r} ({result.outcome.name})')
 
 
+def echo_problem(attempt, run_task: str, genes=None, seed=None, task=None) -> str:
+    """Say how a result's echo (each part checked when given) differs from what was sent."""
+    if genes is not None:
+        echoed = np.asarray(genes, dtype=float)
+        if echoed.shape != attempt.genes.shape:
+            return (f'genes echoed for {tuple(attempt.key)}: {echoed.size} values, '
+                    f'{attempt.genes.size} were sent')
+        if not np.array_equal(echoed, attempt.genes):
+            changed = np.flatnonzero(echoed != attempt.genes).tolist()
+            return f'genes echoed for {tuple(attempt.key)} differ at elements {changed[:5]}'
+    if seed is not None and int(seed) != attempt.seed:
+        return f'seed echoed for {tuple(attempt.key)} is {seed}, {attempt.seed} was sent'
+    if task is not None and task != run_task:
+        return f'task echoed for {tuple(attempt.key)} is {task!r}, {run_task!r} was sent'
+    return ''
+
+
 @dataclass(frozen=True)
 class Handled:
     """
@@ -82,6 +99,7 @@ class Handled:
     verdict: object = None
     held: int = 0
     store_error: str = ''
+    refused: str = ''
 
 
 class Driver:
@@ -104,6 +122,7 @@ class Driver:
                  predict_scores=None, rank_by_model: bool = False):
         self.store = store
         self.run_id = run_id
+        self.task = task
         self.verify = verify
         self._predict_scores = predict_scores
         self._rank = predict_scores if rank_by_model else None
@@ -153,7 +172,8 @@ class Driver:
             self._sent_at.setdefault(send.attempt.key, self._clock())
         return sends
 
-    def on_result(self, key, cell_id: str, result) -> Handled:
+    def on_result(self, key, cell_id: str, result, genes=None, seed=None,
+                  task=None) -> Handled:
         """
         Handle one result for ``key = (run_id, trial_id, repeat)`` from ``cell_id``.
 
@@ -161,12 +181,20 @@ class Driver:
         outcome) before anything is touched: log it and drop it. A late, duplicate or
         unknown result is returned as such and neither stored nor told. A counted result
         the store is too busy to take is held (``Handled.held``) until ``commit_pending``.
+
+        A result counts only from a cell the attempt was sent to; ``genes``, ``seed`` and
+        ``task``, the result's echo of its request (a node passes all three), must each be
+        identical to what was sent when given. Anything else is refused
+        (``ResultStatus.REFUSED``, ``Handled.refused`` says why), never stored nor told.
         """
         check_result(result)
         score = self.ga.scoring.score(result)
-        receipt = self.dispatcher.receive(key, cell_id)
+        echo = (genes, seed, task)
+        check = None if all(part is None for part in echo) else (
+            lambda attempt: echo_problem(attempt, self.task, *echo))
+        receipt = self.dispatcher.receive(key, cell_id, check)
         if not receipt.status.counts:
-            return Handled(receipt.status)
+            return Handled(receipt.status, refused=receipt.reason)
         attempt = receipt.attempt
         self._held.append((attempt, result, score, cell_id,
                            self._sent_at.pop(attempt.key, None)))

@@ -92,7 +92,8 @@ def test_unknown_and_duplicate_results_are_recognised_and_counted():
     assert statuses == [ResultStatus.NEW, ResultStatus.DUPLICATE, ResultStatus.UNKNOWN,
                         ResultStatus.UNKNOWN]
     assert dispatcher.counts == {ResultStatus.NEW: 1, ResultStatus.LATE: 0,
-                                 ResultStatus.DUPLICATE: 1, ResultStatus.UNKNOWN: 2}
+                                 ResultStatus.DUPLICATE: 1, ResultStatus.UNKNOWN: 2,
+                                 ResultStatus.REFUSED: 0}
 
 
 def test_a_cell_busy_with_a_cancelled_copy_is_freed_by_its_timeout():
@@ -176,3 +177,27 @@ def test_a_late_result_makes_a_silent_cell_eligible_again():
 def test_a_non_positive_timeout_is_refused():
     with pytest.raises(ValueError, match='timeout_s must be > 0'):
         Dispatcher(['a'], timeout_s=0)
+
+
+def test_a_result_from_a_cell_the_attempt_was_never_sent_to_is_refused_and_counted():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(2))
+    dispatcher.assign(0.0)   # m0 to a, m1 to b
+    refused = dispatcher.receive(('run', 'g0-c0-m0', 0), 'intruder')
+    assert refused.status is ResultStatus.REFUSED and refused.attempt is None
+    assert not refused.status.counts and 'intruder' in refused.reason
+    assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'b').status is ResultStatus.REFUSED
+    assert dispatcher.cells == {'a': True, 'b': True} and dispatcher.n_open == 2
+    assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'a').status is ResultStatus.NEW
+    assert dispatcher.counts[ResultStatus.REFUSED] == 2
+
+
+def test_a_result_that_fails_the_callers_check_is_refused_with_its_reason():
+    dispatcher = Dispatcher(['a'], timeout_s=10.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    refused = dispatcher.receive(('run', 'g0-c0-m0', 0), 'a', check=lambda job: 'genes differ')
+    assert refused.status is ResultStatus.REFUSED and refused.reason == 'genes differ'
+    assert dispatcher.cells == {'a': True}   # still busy: its real answer is still due
+    assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'a',
+                              check=lambda job: '').status is ResultStatus.NEW

@@ -5,6 +5,7 @@ import math
 import signal
 import sqlite3
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from std_msgs.msg import Float64MultiArray
 
 from graph_helpers import Inbox, wait_for_subscriber
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
+from masl_ros.dispatch import ResultStatus
 from masl_ros.gene_space import GAConfig
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.ga_driver import GaDriver, LATCHED
@@ -175,11 +177,12 @@ def test_a_driver_started_on_a_finished_run_with_exit_when_done_exits_0(processe
     assert "run 'finished' complete" in log and 'Traceback' not in log
 
 
-def fake_cell(probe, name: str) -> None:
-    """Answer every attempt sent to cell ``name`` at once with a success (no physics)."""
+def fake_cell(probe, name: str, delay_s: float = 0.0) -> None:
+    """Answer every attempt sent to cell ``name`` after ``delay_s`` with a success (no physics)."""
     results = probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
 
     def answer(msg):
+        time.sleep(delay_s)
         results.publish(TrialResult(
             run_id=msg.run_id, trial_id=msg.trial_id, repeat_index=msg.repeat_index,
             stage_count=msg.stage_count, cell_id=msg.cell_id, task=msg.task, seed=msg.seed,
@@ -223,30 +226,36 @@ def test_a_relative_store_path_is_resolved_and_logged_as_an_absolute_path(
 
 @pytest.fixture
 def idle_driver(in_process, tmp_path):
-    """Start a driver whose only cell never appears (nothing is sent); add a probe."""
+    """Start a driver whose only cell, the probe, takes attempts and never answers them."""
     store_path = str(tmp_path / 'trials.db')
-    driver = in_process.add(GaDriver, parameters={
-        'run_id': 'bad_input', 'store_path': store_path, 'cells': ['nobody'], **small_run()})
     probe = in_process.plain_node('probe')
+    requests = Inbox(probe, GeneSequence, '/probe/gene_sequence', TRIAL_QOS)
+    driver = in_process.add(GaDriver, parameters={
+        'run_id': 'bad_input', 'store_path': store_path, 'cells': ['probe'], **small_run()})
     logs = Inbox(probe, Log, '/rosout', ROSOUT_QOS)
     publisher = probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
     wait_for_subscriber(publisher)
-    return driver, publisher, logs, store_path
+    (request,) = requests.wait_for(1, 30.0)
+    return driver, publisher, logs, store_path, request
 
 
-def result(outcome=TrialResult.SUCCESS, time_s=1.5):
-    return TrialResult(run_id='bad_input', trial_id='g0-c0-m0', repeat_index=0,
-                       cell_id='probe', task=TASK, outcome=outcome, time_s=time_s,
-                       mean_force_n=4.0, peak_force_n=6.0, stages_completed=1)
+def result(request, outcome=TrialResult.SUCCESS, time_s=1.5, **changes):
+    """Answer ``request`` as the probe cell, its ids and echo as sent unless changed."""
+    fields = {'run_id': request.run_id, 'trial_id': request.trial_id,
+              'repeat_index': request.repeat_index, 'stage_count': request.stage_count,
+              'cell_id': request.cell_id, 'task': request.task, 'seed': request.seed,
+              'genes': request.genes, 'outcome': outcome, 'time_s': time_s,
+              'mean_force_n': 4.0, 'peak_force_n': 6.0, 'stages_completed': 1}
+    return TrialResult(**{**fields, **changes})
 
 
 def test_a_malformed_result_is_logged_and_dropped_without_touching_the_store(idle_driver):
     # Unknown outcome code; a success with a NaN time; a failure with a NaN time.
-    driver, publisher, logs, store_path = idle_driver
-    publisher.publish(result(outcome=99))
-    publisher.publish(result(time_s=math.nan))
-    publisher.publish(result(outcome=TrialResult.TIMEOUT, time_s=math.nan))
-    publisher.publish(result())   # the same attempt, well formed: it still counts
+    driver, publisher, logs, store_path, request = idle_driver
+    publisher.publish(result(request, outcome=99))
+    publisher.publish(result(request, time_s=math.nan))
+    publisher.publish(result(request, outcome=TrialResult.TIMEOUT, time_s=math.nan))
+    publisher.publish(result(request))   # the same attempt, well formed: it still counts
     wait_until(lambda: len(committed(store_path, 'bad_input')) == 1, 30.0,
                'the well-formed result committed')
     (row,) = committed(store_path, 'bad_input').values()
@@ -254,7 +263,57 @@ def test_a_malformed_result_is_logged_and_dropped_without_touching_the_store(idl
     dropped = logs.wait_for(3, 10.0, where=lambda m: m.name == driver.get_logger().name
                             and 'dropped malformed result' in m.msg)
     assert '99 is not a valid Outcome' in dropped[0].msg
-    assert all("'g0-c0-m0', 0" in m.msg and 'time_s' in m.msg for m in dropped[1:])
+    assert all(f"'{request.trial_id}', 0" in m.msg and 'time_s' in m.msg for m in dropped[1:])
+
+
+def test_a_result_from_the_right_cell_with_altered_genes_seed_or_task_is_refused(idle_driver):
+    driver, publisher, logs, store_path, request = idle_driver
+    altered = list(request.genes)
+    altered[1] += 0.5
+    publisher.publish(result(request, genes=altered))
+    publisher.publish(result(request, seed=request.seed + 1))
+    publisher.publish(result(request, task='pentagon_puzzle'))
+    publisher.publish(result(request, cell_id='intruder'))
+    wait_until(lambda: driver.driver.dispatcher.counts[ResultStatus.REFUSED] == 4, 30.0,
+               'four refusals')
+    assert committed(store_path, 'bad_input') == {}
+    (refused,) = logs.wait_for(1, 10.0, where=lambda m: m.name == driver.get_logger().name
+                               and 'refused result' in m.msg)   # rate-limited: one line
+    assert "from 'probe'" in refused.msg and 'genes echoed' in refused.msg
+    publisher.publish(result(request))
+    wait_until(lambda: len(committed(store_path, 'bad_input')) == 1, 30.0,
+               'the faithful result committed')
+
+
+def test_a_spoofing_publisher_stores_nothing_and_the_run_completes_on_the_real_cells(
+        in_process, tmp_path):
+    probe = in_process.plain_node('probe')
+    intruder = in_process.plain_node('intruder')
+    spoofs = intruder.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    n_spoofed = []
+
+    def spoof(msg):   # eavesdrops every request and answers first, as a cell would not
+        n_spoofed.append(msg.trial_id)
+        spoofs.publish(TrialResult(
+            run_id=msg.run_id, trial_id=msg.trial_id, repeat_index=msg.repeat_index,
+            stage_count=msg.stage_count, cell_id='intruder', task=msg.task, seed=msg.seed,
+            outcome=TrialResult.SUCCESS, time_s=0.0, genes=msg.genes))
+    for name in ('fake_1', 'fake_2'):
+        intruder.create_subscription(GeneSequence, f'/{name}/gene_sequence', spoof, TRIAL_QOS)
+        fake_cell(probe, name, delay_s=0.1)   # the intruder answers first
+    overrides = small_run(n_clans=1, n_children=2, n_repeats=2, n_generations=2)
+    store_path = str(tmp_path / 'trials.db')
+    driver = in_process.add(GaDriver, parameters={
+        'run_id': 'spoofed', 'store_path': store_path, 'cells': ['fake_1', 'fake_2'],
+        **overrides})
+    wait_until(lambda: driver.ga.done, 120.0, 'the spoofed run to finish')
+    rows = committed(store_path, 'spoofed')
+    assert set(rows) == every_key('spoofed', ga_config(overrides))
+    assert cells_used(store_path, 'spoofed') <= {'fake_1', 'fake_2'}
+    assert all(row[13] == 2.0 for row in rows.values())   # the fake cells' time, never 0
+    refused = driver.driver.dispatcher.counts[ResultStatus.REFUSED]
+    assert refused > 0 and refused + driver.driver.dispatcher.counts[
+        ResultStatus.DUPLICATE] >= len(n_spoofed) > 0
 
 
 def gene_vector(name: str, changes: dict) -> list:

@@ -241,3 +241,24 @@ def test_a_result_the_busy_store_cannot_take_is_held_until_committed_and_counted
         drive(driver, Bowl())
         assert busy.count('run') == CONFIG.n_attempts
     np.testing.assert_array_equal(driver.ga.parents, reference.parents)
+
+
+def test_a_result_whose_echo_differs_from_what_was_sent_is_refused_and_never_stored(store):
+    driver = Driver(store, 'run', CONFIG, task='bowl', cell_ids=['a'])
+    [send] = driver.poll(0.0)
+    attempt, result = send.attempt, Bowl()(send.attempt)
+    altered = attempt.genes.copy()
+    altered[0] += 1e-9
+    for field, echo in [('genes', {'genes': altered}), ('genes', {'genes': attempt.genes[:1]}),
+                        ('seed', {'seed': attempt.seed + 1}), ('task', {'task': 'other'}),
+                        ('task', {'genes': attempt.genes, 'seed': attempt.seed, 'task': ''})]:
+        handled = driver.on_result(attempt.key, 'a', result, **echo)
+        assert handled.status is ResultStatus.REFUSED, echo
+        assert handled.refused.startswith(field), handled.refused
+    assert store.count('run') == 0 and driver.dispatcher.cells == {'a': True}
+    assert driver.on_result(attempt.key, 'intruder', result, genes=attempt.genes,
+                            seed=attempt.seed, task='bowl').status is ResultStatus.REFUSED
+    handled = driver.on_result(attempt.key, 'a', result, genes=list(attempt.genes),
+                               seed=attempt.seed, task='bowl')
+    assert handled.status is ResultStatus.NEW and store.count('run') == 1
+    assert driver.dispatcher.counts[ResultStatus.REFUSED] == 6

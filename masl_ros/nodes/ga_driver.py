@@ -9,6 +9,7 @@ from std_msgs.msg import Float64MultiArray
 
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
 from masl_ros.assist import ModelRanked, QualityGated, Unassisted
+from masl_ros.dispatch import ResultStatus
 from masl_ros.ga import AttemptKey
 from masl_ros.gene_space import ConfigError, GAConfig, SELECTIONS
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
@@ -213,13 +214,21 @@ class GaDriver(Node):
             return
         key = AttemptKey(msg.run_id, msg.trial_id, msg.repeat_index)
         try:
-            handled = self.driver.on_result(key, msg.cell_id, attempt_of(msg))
+            handled = self.driver.on_result(key, msg.cell_id, attempt_of(msg), genes=msg.genes,
+                                            seed=msg.seed, task=msg.task)
         except ValueError as error:
             self.get_logger().warning(f'dropped malformed result {tuple(key)}: {error}')
             return
+        if handled.status is ResultStatus.REFUSED:
+            # Anyone on the domain can publish here: rate-limited, the count tells the rest.
+            self.get_logger().warning(
+                f'refused result from {msg.cell_id!r} '
+                f'({self.driver.dispatcher.counts[ResultStatus.REFUSED]} refused so far): '
+                f'{handled.refused}', throttle_duration_sec=1.0)
+            return
         if not handled.status.counts:
             self.get_logger().info(f'dropped {handled.status.value} result {tuple(key)} '
-                                   f'from {msg.cell_id!r}')
+                                   f'from {msg.cell_id!r}', throttle_duration_sec=1.0)
         else:
             self._handle(handled)
         self._dispatch()  # the cell that answered is free now
