@@ -172,6 +172,17 @@ def validate_genes(genes):
             for number, start in enumerate(range(0, values.size, STAGE_LENGTH))]
 
 
+def stage_timeouts_s(genes) -> float:
+    """
+    Return the sum of the stage timeouts (element 2 of every stage) of a gene vector.
+
+    The most simulated time an attempt of ``genes`` can take: every stage ends by its
+    timeout at the latest, and a stage that times out ends the attempt.
+    """
+    values = np.asarray(genes, dtype=float)
+    return float(np.sum(values[2::STAGE_LENGTH]))
+
+
 def stage_genes(primitive, **params):
     """Return the 20 floats of one stage from named parameters (unnamed ones are 0)."""
     primitive = Primitive(primitive)

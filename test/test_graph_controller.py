@@ -142,3 +142,43 @@ def test_a_cell_set_up_for_the_pentagon_puzzle_runs_its_three_stages(in_process)
     assert result.task == 'pentagon_puzzle'
     assert result.outcome == TrialResult.SUCCESS, result.detail
     assert result.stages_completed == 3
+
+
+@pytest.fixture
+def limited_cell(in_process):
+    """Build a controller allowing 2 stages and 25 s of stage timeouts per attempt; a probe."""
+    in_process.add(Controller, namespace='cell_1',
+                   parameters={'max_stages': 2, 'max_attempt_time_s': 25.0})
+    probe = in_process.plain_node('probe')
+    inbox = Inbox(probe, TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    publisher = probe.create_publisher(GeneSequence, '/cell_1/gene_sequence', TRIAL_QOS)
+    wait_for_subscriber(publisher)
+    return publisher, inbox
+
+
+def stages(count, timeouts_s=()):
+    """Return ``count`` reference valve-body stages, the first stages' timeouts replaced."""
+    genes = []
+    for number in range(count):
+        stage = valve_body_reference_genes().tolist()
+        stage[2] = timeouts_s[number] if number < len(timeouts_s) else stage[2]
+        genes += stage
+    return genes
+
+
+@pytest.mark.parametrize('count, timeouts_s, reason', [
+    (5000, (), 'stage_count 5000 is more than max_stages 2'),
+    (3, (), 'stage_count 3 is more than max_stages 2'),
+    (2, (10.0, 20.0), 'stage timeouts add up to 30 s of simulated time, more than '
+                      'max_attempt_time_s 25'),
+], ids=['5000-stages', '3-stages', 'stage-timeouts'])
+def test_a_request_beyond_the_cells_limits_is_refused_naming_the_limit_and_the_next_runs(
+        limited_cell, count, timeouts_s, reason):
+    publisher, inbox = limited_cell
+    publisher.publish(sequence(trial_id='big', genes=stages(count, timeouts_s),
+                               stage_count=count))
+    publisher.publish(sequence(trial_id='next'))
+    big, after = inbox.wait_for(2, 60.0)
+    assert big.trial_id == 'big' and big.outcome == TrialResult.INVALID_PARAMETERS
+    assert reason in big.detail and 'controller parameter' in big.detail
+    assert after.trial_id == 'next' and after.outcome == TrialResult.SUCCESS, after.detail

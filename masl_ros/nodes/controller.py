@@ -16,7 +16,7 @@ from masl_interfaces.srv import RunAttempt
 from masl_ros.nodes.convert import genes_of, request_problem, result_msg, task_options
 from masl_ros.nodes.entry import run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
-from masl_ros.sim.cell import Cell
+from masl_ros.sim.cell import AttemptStopped, Cell
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
 
@@ -36,6 +36,11 @@ PARAMETERS = (
               minimum=0.0, maximum=1000.0, live=True),
     ParamSpec('max_queued_attempts', 1000, 'Attempts held while the robot is busy.',
               minimum=1, maximum=100000),
+    ParamSpec('max_stages', 10, 'Most stages per attempt; a longer gene sequence is refused '
+              '(INVALID_PARAMETERS naming this parameter).', minimum=1, maximum=1000),
+    ParamSpec('max_attempt_time_s', 300.0, 'Most simulated time per attempt, s: a request '
+              'whose stage timeouts add up to more is refused (INVALID_PARAMETERS naming '
+              'this parameter). A stage ends by its timeout at the latest.', 0.1, 86400.0),
 )
 
 
@@ -86,6 +91,7 @@ class Controller(Node):
         return response
 
     def _robot_loop(self) -> None:
+        done = None
         try:
             while not self._stopping.is_set():
                 try:
@@ -93,7 +99,10 @@ class Controller(Node):
                 except queue.Empty:
                     continue
                 started = time.perf_counter()
-                result = self._attempt(msg)
+                try:
+                    result = self._attempt(msg)
+                except AttemptStopped:   # shutting down: no result, nothing published
+                    break
                 if result.outcome == Outcome.INVALID_PARAMETERS:
                     self.get_logger().warning(
                         f'refused {msg.run_id!r}/{msg.trial_id!r}/{msg.repeat_index}: '
@@ -103,18 +112,44 @@ class Controller(Node):
                 else:  # by hand: the caller's answer only, kept off the GA's data
                     done.set_result(self._reply(msg, result, self.cell_id,
                                                 time.perf_counter() - started))
+                done = None
         finally:
             self._cell.close()
+            self._answer_waiting_callers(done)
+
+    def _answer_waiting_callers(self, done) -> None:
+        """Answer every service call still waiting, so no executor thread hangs on exit."""
+        waiting = [done]
+        while True:
+            try:
+                waiting.append(self._attempts.get_nowait()[1])
+            except queue.Empty:
+                break
+        for future in waiting:
+            if future is not None and not future.done():
+                future.set_result(TrialResult(
+                    cell_id=self.cell_id, outcome=TrialResult.ERROR,
+                    detail=f'cell {self.cell_id} stopped before the attempt ended'))
+
+    def _stopped(self) -> bool:
+        """Tell whether the attempt under way must end now: the node is shutting down."""
+        return self._stopping.is_set() or not self.context.ok()
 
     def _attempt(self, msg: GeneSequence) -> AttemptResult:
-        problem = request_problem(msg, self.config['task'])
+        problem = request_problem(msg, self.config['task'], self.config['max_stages'],
+                                  self.config['max_attempt_time_s'])
         if problem:
             return AttemptResult(Outcome.INVALID_PARAMETERS, detail=problem)
         self._last_stream_s = float('-inf')
         on_tick = self._stream if self.config['wrench_rate_hz'] > 0.0 else None
         try:
-            return self._cell.run_attempt(genes_of(msg), msg.seed, on_tick=on_tick)
+            return self._cell.run_attempt(genes_of(msg), msg.seed, on_tick=on_tick,
+                                          stop=self._stopped)
+        except AttemptStopped:
+            raise
         except Exception as error:  # the cell must answer even when the simulation fails
+            if self._stopped():   # e.g. a stream publish after the context shut down
+                raise AttemptStopped(str(error)) from error
             self.get_logger().error(f'attempt {msg.trial_id}/{msg.repeat_index} failed: {error}')
             return AttemptResult(Outcome.ERROR, detail=f'{type(error).__name__}: {error}')
 
@@ -147,9 +182,9 @@ class Controller(Node):
         self._joints.publish(joints)
 
     def destroy_node(self):
-        """Stop the robot thread after the attempt under way, then leave the graph."""
+        """Stop the robot thread (the attempt under way ends unreported), leave the graph."""
         self._stopping.set()
-        self._robot.join(timeout=30.0)
+        self._robot.join(timeout=5.0)
         return super().destroy_node()
 
 

@@ -4,6 +4,7 @@ import numpy as np
 import yaml
 
 from masl_interfaces.msg import ClanSummary, GenerationSummary, GeneSequence, TrialResult
+from masl_ros.genes import stage_timeouts_s
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
 
@@ -48,8 +49,14 @@ def attempt_of(msg: TrialResult) -> AttemptResult:
     )
 
 
-def request_problem(msg: GeneSequence, cell_task: str) -> str:
-    """Say what makes a request unanswerable by this cell before any physics, or ''."""
+def request_problem(msg: GeneSequence, cell_task: str, max_stages: int = None,
+                    max_attempt_time_s: float = None) -> str:
+    """
+    Say what makes a request unanswerable by this cell before any physics, or ''.
+
+    ``max_stages`` and ``max_attempt_time_s`` (the sum of the stage timeouts) are the
+    cell's limits per attempt, named in the reason as the controller parameters they are.
+    """
     if msg.task and msg.task != cell_task:
         if msg.task in task_names():
             return f"task {msg.task!r} is not this cell's: it runs {cell_task!r}"
@@ -57,6 +64,13 @@ def request_problem(msg: GeneSequence, cell_task: str) -> str:
     if msg.stage_count * 20 != len(msg.genes):
         return (f'stage_count {msg.stage_count} needs {msg.stage_count * 20} genes '
                 f'(20 per stage), got {len(msg.genes)}')
+    if max_stages is not None and msg.stage_count > max_stages:
+        return (f'stage_count {msg.stage_count} is more than max_stages {max_stages} '
+                f'(a controller parameter)')
+    total_s = stage_timeouts_s(msg.genes)
+    if max_attempt_time_s is not None and total_s > max_attempt_time_s:
+        return (f'stage timeouts add up to {total_s:g} s of simulated time, more than '
+                f'max_attempt_time_s {max_attempt_time_s:g} (a controller parameter)')
     return ''
 
 

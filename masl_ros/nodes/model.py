@@ -242,9 +242,14 @@ class Model(Node):
         self._diagnostics.publish(array)
 
     def destroy_node(self):
-        """Stop the trainer after the fit under way, then leave the graph."""
+        """
+        Stop the trainer, then leave the graph.
+
+        A fit under way cannot be interrupted and may take seconds: the trainer is a daemon
+        thread holding nothing but memory, so the node waits a moment only and exit ends it.
+        """
         self._stopping.set()
-        self._trainer.join(timeout=60.0)
+        self._trainer.join(timeout=0.5)
         return super().destroy_node()
 
 

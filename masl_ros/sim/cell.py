@@ -37,6 +37,10 @@ class CellSettings:
     force_control: ForceControlSettings = field(default_factory=ForceControlSettings)
 
 
+class AttemptStopped(Exception):
+    """The attempt was stopped from outside (``run_attempt``'s ``stop``); it has no result."""
+
+
 class _StageEnd(Exception):
     def __init__(self, outcome, detail):
         super().__init__(detail)
@@ -93,12 +97,13 @@ class Cell:
             raise RuntimeError(f'task {self.task.name!r} starts the part in contact; the '
                                'start pose must be in free space to tare the F/T sensor')
 
-    def run_attempt(self, genes, seed, on_tick=None):
+    def run_attempt(self, genes, seed, on_tick=None, stop=None):
         """
         Run one attempt of ``genes`` from the start uncertainty of ``seed``.
 
         Invalid genes give ``INVALID_PARAMETERS`` with the reason; the same seed and
-        genes give the same result.
+        genes give the same result. ``stop() -> bool``, if given, is asked every control
+        tick; once true the attempt ends at once by raising :class:`AttemptStopped`.
         """
         try:
             stages = validate_genes(genes)
@@ -108,6 +113,7 @@ class Cell:
         self._time_s = 0.0
         self._forces_n = []
         self._on_tick = on_tick
+        self._stop = stop
         for number, stage in enumerate(stages):
             try:
                 self._run_stage(stage)
@@ -150,6 +156,8 @@ class Cell:
         dt_s = self.settings.time_step_s * self.settings.control_period_steps
         stage_time_s = 0.0
         while True:
+            if self._stop is not None and self._stop():
+                raise AttemptStopped(f'stopped after {self._time_s:.2f} s of simulated time')
             wrench = self.sensor.wrench()
             self._supervise(wrench, params)
             if self._on_tick is not None:
