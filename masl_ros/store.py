@@ -18,6 +18,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from masl_ros.ga import Attempt, AttemptKey, Trial
+from masl_ros.lease import Holder, is_dead
 from masl_ros.trial import AttemptResult, Outcome
 
 SCHEMA_VERSION = 1
@@ -76,10 +77,30 @@ CREATE TABLE IF NOT EXISTS verdicts (
     verdict_json TEXT NOT NULL,
     PRIMARY KEY (run_id, generation)
 );
+CREATE TABLE IF NOT EXISTS leases (
+    run_id     TEXT PRIMARY KEY,
+    host       TEXT NOT NULL,
+    pid        INTEGER NOT NULL,
+    pid_start  TEXT NOT NULL,
+    started_at REAL NOT NULL,
+    taken_at   REAL NOT NULL,
+    beat_at    REAL NOT NULL
+);
 """
 _ATTEMPT_COLUMNS = ('run_id, trial_id, repeat, generation, clan, member, role, origin, '
                     'genes_json, seed, cell_id, outcome, outcome_name, time_s, mean_force_n, '
                     'peak_force_n, stages_completed, detail, score, sent_at, received_at')
+
+_LEASE_HOLDER = 'host, pid, pid_start, started_at'
+
+
+class LeaseHeld(Exception):
+    """Another live driver holds the run's lease; the message names it and its last beat."""
+
+    def __init__(self, message: str, holder, beat_age_s: float):
+        super().__init__(message)
+        self.holder = holder
+        self.beat_age_s = beat_age_s
 
 
 class RunConfigMismatch(ValueError):
@@ -370,6 +391,65 @@ class TrialStore:
             row = self._db.execute('SELECT task FROM runs WHERE run_id = ?',
                                    (run_id,)).fetchone()
         return None if row is None else row[0]
+
+    def acquire_lease(self, run_id: str, holder: Holder, stale_after_s: float,
+                      now: float = None):
+        """
+        Take the lease of ``run_id`` for ``holder``; return the holder taken over, or None.
+
+        The lease is free, ``holder``'s own, or taken over when its holder's last beat is
+        more than ``stale_after_s`` old or its holder is a process of this machine that has
+        ended (``lease.is_dead``). Otherwise raises LeaseHeld naming the holder. Check and
+        take are one transaction: of two drivers starting together, one gets the run.
+        """
+        now = time.time() if now is None else now
+
+        def take():
+            self._db.execute('BEGIN IMMEDIATE')   # the write lock before the check
+            row = self._db.execute(f'SELECT {_LEASE_HOLDER}, beat_at FROM leases '
+                                   f'WHERE run_id = ?', (run_id,)).fetchone()
+            previous = None if row is None else Holder(*row[:4])
+            if previous is not None and previous != holder:
+                age_s = now - row[4]
+                if age_s <= stale_after_s and not is_dead(previous):
+                    raise LeaseHeld(
+                        f'run {run_id!r} in {self.path} is held by a live driver: '
+                        f'{previous.describe()}, last heartbeat {age_s:.0f} s ago (a lease '
+                        f'is taken over after lease_timeout_s {stale_after_s:g} s without '
+                        f'one, or at once when its process on this machine has ended)',
+                        previous, age_s)
+            self._db.execute(
+                'INSERT OR REPLACE INTO leases VALUES (?, ?, ?, ?, ?, ?, ?)',
+                (run_id, holder.host, holder.pid, holder.pid_start, holder.started_at, now,
+                 now))
+            return None if previous == holder else previous
+
+        with self._lock:
+            return self._write(take)
+
+    def beat(self, run_id: str, holder: Holder, now: float = None) -> bool:
+        """Renew ``holder``'s lease of ``run_id``; False when it holds it no longer."""
+        now = time.time() if now is None else now
+        with self._lock:
+            cursor = self._write(lambda: self._db.execute(
+                f'UPDATE leases SET beat_at = ? WHERE run_id = ? AND '
+                f'({_LEASE_HOLDER}) = (?, ?, ?, ?)',
+                (now, run_id, holder.host, holder.pid, holder.pid_start, holder.started_at)))
+            return cursor.rowcount == 1
+
+    def release_lease(self, run_id: str, holder: Holder) -> None:
+        """Give up ``holder``'s lease of ``run_id``; a lease of another holder is left."""
+        with self._lock:
+            self._write(lambda: self._db.execute(
+                f'DELETE FROM leases WHERE run_id = ? AND ({_LEASE_HOLDER}) = (?, ?, ?, ?)',
+                (run_id, holder.host, holder.pid, holder.pid_start, holder.started_at)))
+
+    def lease(self, run_id: str):
+        """Return ``(holder, beat_at)`` of the lease of ``run_id``, or None when it is free."""
+        with self._lock:
+            row = self._db.execute(f'SELECT {_LEASE_HOLDER}, beat_at FROM leases '
+                                   f'WHERE run_id = ?', (run_id,)).fetchone()
+        return None if row is None else (Holder(*row[:4]), row[4])
 
     def save_plan(self, run_id: str, trials) -> None:
         """Commit a generation's trials (``ClanGA.plan``) before any is dispatched."""

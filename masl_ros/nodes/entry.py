@@ -35,4 +35,4 @@ def run(node_class, args=None) -> int:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return getattr(node, 'exit_code', 0)   # a node may end itself with a reason (2)

@@ -3,6 +3,7 @@
 import time
 
 import numpy as np
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import Float64MultiArray
@@ -12,6 +13,7 @@ from masl_ros.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.dispatch import ResultStatus
 from masl_ros.ga import AttemptKey
 from masl_ros.gene_space import ConfigError, GAConfig, SELECTIONS
+from masl_ros.lease import this_process
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import run
@@ -20,7 +22,7 @@ from masl_ros.nodes.parameters import (absolute_path, declare_parameters, Parame
                                        ParamSpec, store_path_error)
 from masl_ros.plots import save_learning_curve
 from masl_ros.runner import Driver
-from masl_ros.store import RunConfigMismatch, StoreError, TrialStore
+from masl_ros.store import LeaseHeld, RunConfigMismatch, StoreError, TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 from masl_ros.tasks import task_names
 from masl_ros.verification import VerifySettings
@@ -83,6 +85,10 @@ PARAMETERS = (
     ParamSpec('model_timeout_s', 10.0, 'Give up on the model after this long, s.', 0.01, 600.0),
     ParamSpec('learning_curve_png', '', 'Write the learning curve here when done ("" = no).'),
     ParamSpec('exit_when_done', False, 'Shut the node down when the run is complete.'),
+    ParamSpec('lease_timeout_s', 30.0, "The driver holds its run's lease in the store with a "
+              'heartbeat every third of this; a lease without a beat for this long (or whose '
+              'process on this machine has ended) is taken over by the next driver, s.',
+              0.5, 3600.0),
 )
 
 
@@ -111,6 +117,67 @@ class GaDriver(Node):
                                     on_busy=self.get_logger().warning)
         except StoreError as error:
             raise store_path_error(error) from error
+        previous = self._take_lease()
+        try:   # from here on the lease is released if the driver does not start
+            if previous is not None:
+                self.get_logger().warning(f'took over the lease of run {p["run_id"]!r} from '
+                                          f'{previous.describe()} (no heartbeat for '
+                                          f'lease_timeout_s, or its process has ended)')
+            self._build_driver()
+        except BaseException:
+            self.store.release_lease(p['run_id'], self.holder)
+            self.store.close()
+            raise
+        self._cell_topics = {}
+        self._started = time.monotonic()
+        self._summaries = self.create_publisher(GenerationSummary, 'generation_summary', LATCHED)
+        self._best = self.create_publisher(Float64MultiArray, 'best_genes', LATCHED)
+        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
+        self.create_timer(p['dispatch_period_s'], self._dispatch)
+        self.create_timer(10.0, self._log_progress)
+        # Its own group: a beat must not wait behind a dispatch that waits on the model.
+        self.create_timer(p['lease_timeout_s'] / 3.0, self._beat,
+                          callback_group=MutuallyExclusiveCallbackGroup())
+        self.get_logger().info(
+            f'run {p["run_id"]!r}: {self.driver.n_attempts} attempts planned, '
+            f'{self.driver.replayed} resumed, store {self.store.path}, '
+            f'generation {self.ga.generation} (generations count from 0), lease held by '
+            f'{self.holder.describe()}')
+        self._publish_best()
+        self._log_selection()
+
+    def _take_lease(self):
+        """Hold the run's lease in the store (return whom it took it over from), or refuse."""
+        p = self.config
+        self.holder = this_process()
+        self.exit_code = 0
+        self._lease_lost = False
+        try:
+            previous = self.store.acquire_lease(p['run_id'], self.holder, p['lease_timeout_s'])
+        except (LeaseHeld, StoreError) as error:
+            self.store.close()
+            raise ParameterError(f'{error}; this driver does not start') from error
+        return previous
+
+    def _beat(self) -> None:
+        if self._lease_lost:
+            return
+        try:
+            held = self.store.beat(self.config['run_id'], self.holder)
+        except StoreError as error:
+            self.get_logger().warning(f'lease heartbeat not written: {error}')
+            return
+        if not held:
+            self._lease_lost = True
+            self.exit_code = 2
+            self.get_logger().error(
+                f'{self.holder.describe()} lost its lease of run {self.config["run_id"]!r}: '
+                f'another driver took it over (no heartbeat here for lease_timeout_s '
+                f'{self.config["lease_timeout_s"]:g} s); stopping without another write')
+            self.context.try_shutdown()
+
+    def _build_driver(self) -> None:
+        p = self.config
         self.ga = None   # the Driver plans the first generation while it is built
         if p['assist'] != 'none' and not self.model.wait_for_services(p['model_timeout_s']):
             self.get_logger().warning(f'{p["model_node"]} is not on the graph after '
@@ -122,22 +189,8 @@ class GaDriver(Node):
                                  predict_scores=self.model.predict_scores,
                                  rank_by_model=p['verify_rank'] == 'model')
         except RunConfigMismatch as error:
-            self.store.close()
             raise ParameterError(str(error)) from error
         self.ga = self.driver.ga
-        self._cell_topics = {}
-        self._started = time.monotonic()
-        self._summaries = self.create_publisher(GenerationSummary, 'generation_summary', LATCHED)
-        self._best = self.create_publisher(Float64MultiArray, 'best_genes', LATCHED)
-        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
-        self.create_timer(p['dispatch_period_s'], self._dispatch)
-        self.create_timer(10.0, self._log_progress)
-        self.get_logger().info(
-            f'run {p["run_id"]!r}: {self.driver.n_attempts} attempts planned, '
-            f'{self.driver.replayed} resumed, store {self.store.path}, '
-            f'generation {self.ga.generation} (generations count from 0)')
-        self._publish_best()
-        self._log_selection()
 
     def _strategy(self):
         p = self.config
@@ -196,6 +249,8 @@ class GaDriver(Node):
                 self.get_logger().warning(f'cell {cell_id!r} left the graph')
 
     def _dispatch(self) -> None:
+        if self._lease_lost:
+            return
         if self.driver.held:
             self._handle(self.driver.commit_pending())
         if self.driver.done:
@@ -210,7 +265,7 @@ class GaDriver(Node):
                 self.get_clock().now().to_msg()))
 
     def _on_result(self, msg: TrialResult) -> None:
-        if msg.run_id != self.config['run_id']:
+        if msg.run_id != self.config['run_id'] or self._lease_lost:
             return
         key = AttemptKey(msg.run_id, msg.trial_id, msg.repeat_index)
         try:
@@ -295,7 +350,12 @@ class GaDriver(Node):
         self.context.try_shutdown()
 
     def destroy_node(self):
-        """Close the trial store (everything is committed already), then leave the graph."""
+        """Release the run's lease, close the store (all is committed), leave the graph."""
+        if not self._lease_lost:
+            try:
+                self.store.release_lease(self.config['run_id'], self.holder)
+            except StoreError as error:   # it goes stale after lease_timeout_s instead
+                self.get_logger().warning(f'lease not released: {error}')
         self.store.close()
         return super().destroy_node()
 
