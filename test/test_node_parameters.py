@@ -59,6 +59,12 @@ def broken_file(tmp_path, node_name, text):
     (Controller, 'controller', 'task_options: "{clearence_m: 0.001}"',
      "task 'valve_body' has no option(s) clearence_m; its options: plug_diameter_m"),
     (Controller, 'controller', 'task_options: "[0.001]"', 'is not a mapping'),
+    (Controller, 'controller', 'task_options: "{offset_range_m: .nan}"',
+     'task_options: offset_range_m = nan is not allowed: a finite number'),
+    (Controller, 'controller', 'task_options: "{body_position: [0.5, 0.0]}"',
+     'task_options: body_position = [0.5, 0.0] is not allowed: a list of 3 finite numbers'),
+    (Controller, 'controller', 'task_options: "{clearance_m: wide}"',
+     "task_options: clearance_m = 'wide' is not allowed: a finite number"),
     (Controller, 'controller', 'wrench_rate_hz: fast', 'wrench_rate_hz: wrong type'),
     (Controller, 'controller', 'task: sun_gear',
      "'sun_gear' is not one of pentagon_puzzle, valve_body"),
@@ -112,8 +118,13 @@ def test_the_installed_executable_exits_2_and_says_why(ros_domain, tmp_path):
     graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
     process = graph.start('bad_cell', 'controller', params_file=path)
     assert process.wait(timeout=60) == 2
+    nan = graph.start('nan_cell', 'controller', params_file=broken_file(
+        tmp_path, 'controller', 'task_options: "{body_position: [0.5, 0.0]}"'))
+    assert nan.wait(timeout=60) == 2
     graph.close()
     assert 'clearance_m' in open(graph.log_path('bad_cell')).read()
+    log = open(graph.log_path('nan_cell')).read()
+    assert 'body_position = [0.5, 0.0] is not allowed' in log and 'Traceback' not in log
     # Loopback only: the project's Fast DDS profile and its own unicast discovery on 127.0.0.1.
     assert local_ros_environment(ros_domain)['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SYSTEM_DEFAULT'
 

@@ -61,3 +61,28 @@ def test_tasks_are_plug_ins_looked_up_by_name():
 def test_task_options_are_checked():
     with pytest.raises(ValueError, match='target_hole'):
         get_task('valve_body', target_hole=5)
+
+
+@pytest.mark.parametrize('options, named', [
+    ({'offset_range_m': float('nan')},
+     'offset_range_m = nan is not allowed: a finite number (default 0.003)'),
+    ({'clearance_m': 'wide'}, "clearance_m = 'wide' is not allowed: a finite number"),
+    ({'clearance_m': True}, 'clearance_m = True is not allowed: a finite number'),
+    ({'body_position': [0.5, 0.0]},
+     'body_position = [0.5, 0.0] is not allowed: a list of 3 finite numbers '
+     '(default [0.5, 0.0, 0.2])'),
+    ({'body_position': 0.5}, 'body_position = 0.5 is not allowed: a list of 3 finite numbers'),
+    ({'nominal_offset_xy_m': [0.0, float('inf')]}, 'nominal_offset_xy_m'),
+    ({'target_hole': 1.5}, 'target_hole = 1.5 is not allowed: an integer (default 1)'),
+], ids=['nan', 'string', 'bool', 'two-element-position', 'scalar-position', 'inf-element',
+        'fractional-hole'])
+def test_a_task_option_of_the_wrong_kind_is_refused_naming_it_and_what_is_allowed(
+        options, named):
+    with pytest.raises(ValueError) as error:
+        get_task('valve_body', **options)
+    assert named in str(error.value)
+
+
+def test_an_integer_is_fine_for_a_float_option_and_a_tuple_for_a_list():
+    task = get_task('valve_body', clearance_m=1, body_position=(0.5, 0, 0.2))
+    assert task.hole_radius_m == pytest.approx(0.5 + 0.006)

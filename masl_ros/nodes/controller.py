@@ -56,11 +56,15 @@ class Controller(Node):
         self.config = declare_parameters(self, PARAMETERS)
         self.cell_id = self.config['cell_id'] or self.get_namespace().strip('/') or 'cell'
         try:
-            self._cell = Cell(task=self.config['task'],
-                              **task_options(self.config['task_options']))
+            options = task_options(self.config['task_options'])
         except ValueError as error:
             raise ParameterError(f'cannot build the {self.config["task"]} cell: {error}') \
                 from error
+        try:
+            self._cell = Cell(task=self.config['task'], **options)
+        except ValueError as error:
+            raise ParameterError(f'cannot build the {self.config["task"]} cell: '
+                                 f'task_options: {error}') from error
         self._results = self.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
         self._wrench = self.create_publisher(WrenchStamped, 'wrench', qos_profile_sensor_data)
         self._joints = self.create_publisher(JointState, 'joint_states', qos_profile_sensor_data)
