@@ -141,9 +141,14 @@ def test_a_driver_killed_during_verification_resumes_to_the_same_verdict_and_ans
     processes.stop('driver', signal.SIGKILL)
     probe = in_process.plain_node('probe')
     answers = Inbox(probe, Float64MultiArray, '/best_genes', LATCHED)
-    resumed = processes.start('driver_resumed', 'ga_driver', parameters=parameters)
-    wait_until(lambda: resumed.poll() is not None, 180.0, 'the resumed driver to exit')
-    assert resumed.returncode == 0, open(processes.log_path('driver_resumed')).read()
+    # It stays up until the probe has its answer: done in about a second, an exiting driver
+    # could leave before the probe's discovery of it completed, its latched answer unread.
+    processes.start('driver_resumed', 'ga_driver',
+                    parameters={**parameters, 'exit_when_done': False})
+    wait_until(lambda: 'complete: answer' in open(processes.log_path('driver_resumed')).read(),
+               180.0, 'the resumed run to complete')
+    answer = answers.wait_for(1, 60.0)[-1].data
+    assert processes.stop('driver_resumed') == 0, open(processes.log_path('driver_resumed')).read()
 
     cell = Cell(task=TASK)
     try:
@@ -157,7 +162,7 @@ def test_a_driver_killed_during_verification_resumes_to_the_same_verdict_and_ans
         assert store.verdicts('verified') == [reference.verdict.to_dict()]
         roles = {a.attempt.trial.role for a in store.attempts('verified')}
     assert roles == {'parent', 'child', 'verify'}
-    np.testing.assert_array_equal(answers.wait_for(1)[-1].data, reference.answer)
+    np.testing.assert_array_equal(answer, reference.answer)
     log = open(processes.log_path('driver_resumed')).read()
     assert 'verification after generation 1 (2 of 2): ' in log and 'complete: answer' in log
 
