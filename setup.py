@@ -15,7 +15,6 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/params', glob('params/*.yaml')),
-        ('share/' + PACKAGE + '/dds', glob('dds/*.xml')),
         ('share/' + PACKAGE + '/urdf', [f for f in glob('urdf/*') if os.path.isfile(f)]),
     ],
     install_requires=['setuptools'],

@@ -125,8 +125,7 @@ def test_the_installed_executable_exits_2_and_says_why(ros_domain, tmp_path):
     assert 'clearance_m' in open(graph.log_path('bad_cell')).read()
     log = open(graph.log_path('nan_cell')).read()
     assert 'body_position = [0.5, 0.0] is not allowed' in log and 'Traceback' not in log
-    # Loopback only: the project's Fast DDS profile and its own unicast discovery on 127.0.0.1.
-    assert local_ros_environment(ros_domain)['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SYSTEM_DEFAULT'
+    assert local_ros_environment(ros_domain)['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
 
 
 def test_the_valve_body_study_files_hold_the_study_presets_gene_space():

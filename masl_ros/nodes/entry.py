@@ -6,7 +6,6 @@ import sys
 import rclpy
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 
-from masl_ros.nodes.dds import apply_loopback_profile
 from masl_ros.nodes.parameters import ParameterError
 
 
@@ -14,11 +13,10 @@ def run(node_class, args=None) -> int:
     """
     Build ``node_class`` and spin it until Ctrl-C or an external shutdown.
 
-    DDS stays on this machine by default, sockets bound to loopback (``nodes.dds``): a
-    user who wants a graph across hosts sets ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET or a
-    Fast DDS profile of their own.
+    Discovery defaults to this machine only: a user who wants a graph across
+    hosts sets ROS_AUTOMATIC_DISCOVERY_RANGE explicitly.
     """
-    apply_loopback_profile(os.environ)
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     rclpy.init(args=args)
     node = None
     try:

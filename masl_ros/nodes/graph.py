@@ -17,21 +17,14 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 import yaml
 
-from masl_ros.nodes.dds import apply_loopback_profile
 from masl_ros.nodes.parameters import as_parameters
 
 
 def local_ros_environment(domain_id: int, base: Optional[dict] = None) -> Dict[str, str]:
-    """
-    Return the environment of every ROS process of the project: own domain, loopback only.
-
-    Discovery and sockets on loopback (``nodes.dds``), whatever range the caller's
-    environment has; only a Fast DDS profile file of the user's is kept.
-    """
+    """Return the environment of every ROS process of the project: own domain, loopback only."""
     env = dict(os.environ if base is None else base)
     env['ROS_DOMAIN_ID'] = str(domain_id)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    apply_loopback_profile(env)
     env.setdefault('AMENT_PREFIX_PATH', sys.prefix)
     # Several processes share few cores: one BLAS thread each fits faster (model node).
     env.setdefault('OMP_NUM_THREADS', '1')
@@ -68,9 +61,7 @@ class InProcessGraph:
     """Nodes sharing one private rclpy context and one executor spinning in a thread."""
 
     def __init__(self, domain_id: int, num_threads: int = 4, args: Optional[list] = None):
-        # Before this process's first participant: Fast DDS reads its profile file once.
         os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-        apply_loopback_profile(os.environ)
         self.context = Context()
         rclpy.init(args=args, context=self.context, domain_id=domain_id)
         self.executor = MultiThreadedExecutor(num_threads=num_threads, context=self.context)
