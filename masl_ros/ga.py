@@ -227,11 +227,23 @@ class ClanGA:
         self._told[index] = True
         if not self._told.all():
             return None
+        return self._complete_generation()
+
+    def _complete_generation(self):
+        """Select, record the generation's summary, start the next; return the summary."""
         summary = self._finish_generation()
         self.history.append(summary)
         self.generation += 1
         self._start_generation()
         return summary
+
+    def _reset_results(self, n_repeats):
+        """Clear the generation's result arrays, shape (clans, members, ``n_repeats``)."""
+        shape = (self.config.n_clans, self.config.n_children + 1, n_repeats)
+        self._scores = np.zeros(shape)
+        self._times_s = np.zeros(shape)
+        self._succeeded = np.zeros(shape, dtype=bool)
+        self._told = np.zeros(shape, dtype=bool)
 
     def replay(self, stored) -> int:
         """
@@ -267,11 +279,7 @@ class ClanGA:
 
     def _start_generation(self):
         c = self.config
-        shape = (c.n_clans, c.n_children + 1, c.n_repeats)
-        self._scores = np.zeros(shape)
-        self._times_s = np.zeros(shape)
-        self._succeeded = np.zeros(shape, dtype=bool)
-        self._told = np.zeros(shape, dtype=bool)
+        self._reset_results(c.n_repeats)
         self._plan = () if self.done else tuple(
             t for clan in range(c.n_clans) for t in self._clan_trials(clan))
 

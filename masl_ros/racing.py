@@ -52,11 +52,7 @@ class RacingGA(ClanGA):
         self._next_round(clan)
         if (self._opened & ~self._told).any():
             return None
-        summary = self._finish_generation()
-        self.history.append(summary)
-        self.generation += 1
-        self._start_generation()
-        return summary
+        return self._complete_generation()
 
     def replay(self, stored) -> int:
         """Tell stored attempts round by round (by repeat within a clan); return the count."""
@@ -87,13 +83,9 @@ class RacingGA(ClanGA):
 
     def _start_generation(self):
         c = self.config
-        shape = (c.n_clans, c.n_children + 1, self._budget)
-        self._scores = np.zeros(shape)
-        self._times_s = np.zeros(shape)
-        self._succeeded = np.zeros(shape, dtype=bool)
-        self._told = np.zeros(shape, dtype=bool)
-        self._opened = np.zeros(shape, dtype=bool)
-        self._racing = np.ones(shape[:2], dtype=bool)
+        self._reset_results(self._budget)
+        self._opened = np.zeros_like(self._told)
+        self._racing = np.ones(self._told.shape[:2], dtype=bool)
         self._fresh = []
         self._plan = () if self.done else tuple(
             t for clan in range(c.n_clans) for t in self._clan_trials(clan))

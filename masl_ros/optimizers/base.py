@@ -67,11 +67,7 @@ class BatchOptimizer(ClanGA):
 
     def _start_generation(self):
         c = self.config
-        shape = (c.n_clans, c.n_children + 1, c.n_repeats)
-        self._scores = np.zeros(shape)
-        self._times_s = np.zeros(shape)
-        self._succeeded = np.zeros(shape, dtype=bool)
-        self._told = np.zeros(shape, dtype=bool)
+        self._reset_results(c.n_repeats)
         if self.done:
             self._plan = ()
             return
