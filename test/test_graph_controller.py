@@ -3,7 +3,7 @@
 from geometry_msgs.msg import WrenchStamped
 import pytest
 from rcl_interfaces.msg import Log
-from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import GeneSequence, TrialResult
@@ -105,14 +105,18 @@ def test_the_same_seed_and_genes_give_the_same_result(cell):
 def test_the_wrist_wrench_streams_at_its_rate_when_switched_on(in_process):
     in_process.add(Controller, namespace='cell_3', parameters={'wrench_rate_hz': 50.0})
     probe = in_process.plain_node('probe')
-    wrenches = Inbox(probe, WrenchStamped, '/cell_3/wrench', qos_profile_sensor_data)
+    # Best effort like the stream, but a deep reader queue: an attempt's samples come in a burst.
+    wrenches = Inbox(probe, WrenchStamped, '/cell_3/wrench',
+                     QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT))
     client = probe.create_client(RunAttempt, '/cell_3/run_attempt')
     result = call(client, RunAttempt.Request(sequence=sequence())).result
     assert result.outcome == TrialResult.SUCCESS, result.detail
     # Best effort, as sensor streams are: a burst faster than real time may drop some.
     received = wrenches.wait_for(5)
     assert received[0].header.frame_id == 'cell_3/tool0'
-    assert max(abs(w.wrench.force.z) for w in received) > 1.0  # it pressed on something
+    # It pressed on something: the press feeds 0.25 s in free space first, so not
+    # necessarily in the first five samples, but in the stream of the attempt.
+    wrenches.wait_for(1, where=lambda w: abs(w.wrench.force.z) > 1.0)
 
 
 def test_cells_in_separate_processes_answer_on_topic_and_service(processes, in_process):
