@@ -113,7 +113,20 @@ class Unassisted(ChildStrategy):
         return {'strategy': 'unassisted'}
 
 
-class ModelRanked(ChildStrategy):
+class _ModelStrategy(ChildStrategy):
+    """A strategy that ranks ``candidate_pool`` candidates through ``predict_scores``."""
+
+    def __init__(self, predict_scores, candidate_pool: int, warmup_generations: int):
+        super().__init__(warmup_generations)
+        _check_count('candidate_pool', candidate_pool, 1)
+        self.predict_scores = predict_scores
+        self.candidate_pool = candidate_pool
+
+    def pool_size(self, generation):
+        return self.candidate_pool if generation >= self.warmup_generations else 0
+
+
+class ModelRanked(_ModelStrategy):
     """
     The paper's assisted GA: ``candidate_pool`` Eq. (1) children, keep the top ``K``.
 
@@ -123,10 +136,7 @@ class ModelRanked(ChildStrategy):
 
     def __init__(self, predict_scores, candidate_pool: int = 1000,
                  warmup_generations: int = 3):
-        super().__init__(warmup_generations)
-        _check_count('candidate_pool', candidate_pool, 1)
-        self.predict_scores = predict_scores
-        self.candidate_pool = candidate_pool
+        super().__init__(predict_scores, candidate_pool, warmup_generations)
 
     def _choose_assisted(self, parent, sigma, n_children, space, rng):
         if self.candidate_pool < n_children:
@@ -139,9 +149,6 @@ class ModelRanked(ChildStrategy):
         return ChildChoice(_top(candidates, scores, n_children), (MODEL,) * n_children,
                            f'top {n_children} of {self.candidate_pool} candidates ranked by '
                            f'the model')
-
-    def pool_size(self, generation):
-        return self.candidate_pool if generation >= self.warmup_generations else 0
 
     def choose_from(self, generation, fresh, pool, use_model=True):
         n_children = len(fresh)
@@ -161,7 +168,7 @@ class ModelRanked(ChildStrategy):
                 'warmup_generations': self.warmup_generations}
 
 
-class QualityGated(ChildStrategy):
+class QualityGated(_ModelStrategy):
     """
     Beyond the paper: the model gets a share of the ``K`` slots that grows with its Q.
 
@@ -175,12 +182,9 @@ class QualityGated(ChildStrategy):
 
     def __init__(self, predict_scores, quality, candidate_pool: int = 1000,
                  warmup_generations: int = 3, min_random: int = 0):
-        super().__init__(warmup_generations)
-        _check_count('candidate_pool', candidate_pool, 1)
+        super().__init__(predict_scores, candidate_pool, warmup_generations)
         _check_count('min_random', min_random, 0)
-        self.predict_scores = predict_scores
         self.quality = quality
-        self.candidate_pool = candidate_pool
         self.min_random = min_random
 
     def model_slots(self, quality: float, n_children: int) -> int:
@@ -211,9 +215,6 @@ class QualityGated(ChildStrategy):
         fresh = space.mutate(parent, sigma, n_children - n_model, rng)
         return ChildChoice(np.vstack([ranked, fresh]),
                            (MODEL,) * n_model + (RANDOM,) * (n_children - n_model), note)
-
-    def pool_size(self, generation):
-        return self.candidate_pool if generation >= self.warmup_generations else 0
 
     def choose_from(self, generation, fresh, pool, use_model=True):
         n_children = len(fresh)
