@@ -222,7 +222,7 @@ def judge(generation, labels, genes, scores, times_s, succeeded, forces_n, alpha
     ranking = scores.mean(axis=1) if rank_scores is None else np.asarray(rank_scores, float)
     best = int(np.argmax(ranking))   # the grandparent (index 0) on ties
     by = 'verified mean' if rank_scores is None else 'model prediction'
-    if best == 0 or len(labels) == 1:
+    if best == 0:
         return Verdict(generation, tuple(candidates), 0, 0,
                        f'no candidate beats the grandparent on {by}; the grandparent stays')
     threshold = alpha / (len(labels) - 1)

@@ -290,6 +290,14 @@ def _se(values):
     return float(values.std(ddof=1) / math.sqrt(len(values))) if len(values) > 1 else math.nan
 
 
+def _runs_by_arm(runs, arms):
+    """Yield ``(arm, its runs by seed)`` for each arm that has runs, in the order given."""
+    for arm in arms:
+        rs = sorted([r for r in runs if r['arm'] == arm], key=lambda r: r['seed'])
+        if rs:
+            yield arm, rs
+
+
 def print_tables(summary, arms):
     """Print the per-arm table (markdown) of the held-out answer and the GA's own best."""
     runs = summary['runs']
@@ -304,10 +312,7 @@ def print_tables(summary, arms):
           '| minus grandparent per seed (s) | worse / better by 2 SE | <= half grandparent '
           '| GA best held out, mean | GA self-estimate, mean |')
     print('|---|---|---:|---:|---:|---|:---:|:---:|---:|---:|')
-    for arm in arms:
-        rs = sorted([r for r in runs if r['arm'] == arm], key=lambda r: r['seed'])
-        if not rs:
-            continue
+    for arm, rs in _runs_by_arm(runs, arms):
         a = [r['answer'] for r in rs]
         times = [x['expected_time_s'] for x in a]
         diffs = [(x['minus_grandparent_s'], x['minus_grandparent_se_s']) for x in a]
@@ -329,16 +334,13 @@ def print_tables(summary, arms):
 def print_progress(summary, arms):
     """Print attempts to the grandparent's level and, for assisted arms, to the base's final."""
     runs = summary['runs']
-    final = {arm: np.mean([r['answer']['expected_time_s'] for r in runs if r['arm'] == arm])
-             for arm in arms if any(r['arm'] == arm for r in runs)}
+    final = {arm: np.mean([r['answer']['expected_time_s'] for r in rs])
+             for arm, rs in _runs_by_arm(runs, arms)}
     print('| arm | attempts until the answer beats the grandparent by 2 SE, per seed | '
           'attempts until the answer reaches the unassisted final level, per seed | '
           'final F / H / Phi / Q (mean) |')
     print('|---|---|---|---|')
-    for arm in arms:
-        rs = sorted([r for r in runs if r['arm'] == arm], key=lambda r: r['seed'])
-        if not rs:
-            continue
+    for arm, rs in _runs_by_arm(runs, arms):
         beat = [next((p['attempts'] for p in r['curve']
                       if p['held_out']['minus_grandparent_s']
                       < -2 * p['held_out']['minus_grandparent_se_s']), None) for r in rs]
