@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
 from masl_ros.nodes.convert import genes_of, request_problem, result_msg, task_options
-from masl_ros.nodes.entry import run
+from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
 from masl_ros.sim.cell import AttemptStopped, Cell
 from masl_ros.tasks import task_names
@@ -110,7 +110,7 @@ class Controller(Node):
                 if result.outcome == Outcome.INVALID_PARAMETERS:
                     self.get_logger().warning(
                         f'refused {msg.run_id!r}/{msg.trial_id!r}/{msg.repeat_index}: '
-                        f'{result.detail}', throttle_duration_sec=1.0)
+                        f'{result.detail}', throttle_duration_sec=REPEAT_LOG_PERIOD_S)
                 if done is None:
                     self._publish(msg, result, time.perf_counter() - started)
                 else:  # by hand: the caller's answer only, kept off the GA's data

@@ -8,6 +8,8 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 
 from masl_ros.nodes.parameters import ParameterError
 
+REPEAT_LOG_PERIOD_S = 1.0   # a refusal or a dropped message is logged at most this often
+
 
 def run(node_class, args=None) -> int:
     """

@@ -16,7 +16,7 @@ from masl_ros.gene_space import CLAN_GA, ConfigError, GAConfig, OPTIMIZERS, SELE
 from masl_ros.lease import this_process
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
-from masl_ros.nodes.entry import run
+from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
@@ -292,11 +292,12 @@ class GaDriver(Node):
             self.get_logger().warning(
                 f'refused result from {msg.cell_id!r} '
                 f'({self.driver.dispatcher.counts[ResultStatus.REFUSED]} refused so far): '
-                f'{handled.refused}', throttle_duration_sec=1.0)
+                f'{handled.refused}', throttle_duration_sec=REPEAT_LOG_PERIOD_S)
             return
         if not handled.status.counts:
             self.get_logger().info(f'dropped {handled.status.value} result {tuple(key)} '
-                                   f'from {msg.cell_id!r}', throttle_duration_sec=1.0)
+                                   f'from {msg.cell_id!r}',
+                                   throttle_duration_sec=REPEAT_LOG_PERIOD_S)
         else:
             self._handle(handled)
         self._dispatch()  # the cell that answered is free now

@@ -14,7 +14,7 @@ from masl_ros.learner import Learner, NotTrained, REFIT_POLICIES
 from masl_ros.model import PerformanceModel
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, quality_response
-from masl_ros.nodes.entry import run
+from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
 from masl_ros.quality import SurfaceTooLarge
@@ -218,7 +218,8 @@ class Model(Node):
         return quality_response(quality, response)
 
     def _refuse(self, service: str, response, reason: str):
-        self.get_logger().warning(f'refused {service}: {reason}', throttle_duration_sec=1.0)
+        self.get_logger().warning(f'refused {service}: {reason}',
+                                  throttle_duration_sec=REPEAT_LOG_PERIOD_S)
         response.message = reason
         return response
 
