@@ -55,6 +55,17 @@ STUDIES = {
     'valve_body_440': {'params': 'params/valve_body.yaml', 'n_generations': 10,
                        'ga': {'n_clans': 2, 'n_children': 5, 'n_repeats': 3},
                        'verify': VerifySettings(repeats=20), 'hidden': (20,)},
+    # 4 clans x 6 x 3 repeats x 13 generations = 936, verification at the end (<= 6 x 20).
+    'valve_body_1100': {'params': 'params/valve_body.yaml', 'n_generations': 13,
+                        'ga': {'n_clans': 4, 'n_children': 5, 'n_repeats': 3},
+                        'verify': VerifySettings(repeats=20), 'hidden': (20,)},
+    # The puzzle's Table II genes at issue 11's budgets: 1 clan x 11 x 3 x 11 = 363 and
+    # 2 clans x 11 x 3 x 15 = 990 GA attempts, verification at the end (<= 3 or 4 x 20).
+    'puzzle_2param_440': {'params': 'params/pentagon_puzzle_2param.yaml', 'n_generations': 11,
+                          'verify': VerifySettings(repeats=20), 'hidden': (10,)},
+    'puzzle_2param_1100': {'params': 'params/pentagon_puzzle_2param.yaml',
+                           'n_generations': 15, 'ga': {'n_clans': 2},
+                           'verify': VerifySettings(repeats=20), 'hidden': (10,)},
 }
 # The arms: GA options on top of the study file; assistance; the score's weights.
 ARMS = {
@@ -399,7 +410,8 @@ def main(argv=None):
     """Run or report the study."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('command', choices=('run', 'report'))
-    parser.add_argument('--study', choices=sorted(STUDIES), required=True)
+    parser.add_argument('--study', nargs='+', choices=sorted(STUDIES), required=True,
+                        help='run: one or more, their jobs queued in this order; report: one')
     parser.add_argument('--arms', nargs='+', default=['paper', 'robust'],
                         choices=sorted(ARMS))
     parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3, 4, 5])
@@ -410,12 +422,15 @@ def main(argv=None):
     args = parser.parse_args(argv)
     os.makedirs(args.work, exist_ok=True)
     if args.command == 'run':
-        jobs = [(args.study, arm, seed, args.work) for seed in args.seeds for arm in args.arms]
+        jobs = [(study, arm, seed, args.work) for study in args.study
+                for seed in args.seeds for arm in args.arms]
         with multiprocessing.get_context('spawn').Pool(args.jobs, maxtasksperchild=1) as pool:
             for path in pool.imap_unordered(run_one, jobs):
                 print(f'done {path}', flush=True)
     else:
-        report(args.work, args.study, args.out, args.held_out, args.arms, args.jobs)
+        if len(args.study) != 1:
+            parser.error('report takes one --study')
+        report(args.work, args.study[0], args.out, args.held_out, args.arms, args.jobs)
     return 0
 
 
