@@ -89,6 +89,13 @@ ARMS = {
     'cmaes_model_ranked': {'optimizer': 'cmaes', 'assist': 'model_ranked'},
 }
 HELD_OUT_ROOT = 0
+# Issue 11's comparison: the study of each budget (attempts, verification included), per task.
+COMPARISONS = {
+    'valve_body': {440: 'valve_body_440', 1100: 'valve_body_1100', 4400: 'valve_body'},
+    'puzzle_2param': {440: 'puzzle_2param_440', 1100: 'puzzle_2param_1100'},
+}
+COMPARE_ARMS = ('paper', 'paper_model_ranked', 'random', 'tpe', 'cmaes', 'cmaes_model_ranked')
+REFERENCE_ARM = 'paper_model_ranked'   # the project's best configuration (issue 8)
 
 
 class InProcessModel:
@@ -207,7 +214,7 @@ def run_record(store, run_id, outcome, config, assist, study, arm, seed):
 
 def held_out(work, study, records, n_seeds, n_jobs=2):
     """Validate every distinct answer of the records on the held-out bank; cache by genes."""
-    cache_path = os.path.join(work, f'{study}_held_out_{n_seeds}.json')
+    cache_path = _held_out_path(work, study, n_seeds)
     cache = json.load(open(cache_path)) if os.path.exists(cache_path) else {}
     params = study_parameters(os.path.join(TOP, STUDIES[study]['params']))
     seeds = held_out_seeds(n_seeds, root=HELD_OUT_ROOT)
@@ -225,6 +232,10 @@ def held_out(work, study, records, n_seeds, n_jobs=2):
             with open(cache_path, 'w') as f:
                 json.dump(cache, f)
     return cache
+
+
+def _held_out_path(work, study, n_seeds):
+    return os.path.join(work, f'{study}_held_out_{n_seeds}.json')
 
 
 def _held_out_one(job):
@@ -294,6 +305,89 @@ def report(work, study, out, n_seeds, arms, n_jobs=2):
     print_progress(summary, arms)
     plot(summary, arms, os.path.join(out, f'{study}.png'))
     return summary
+
+
+def compare(work, task, out, n_seeds, arms, n_jobs=2):
+    """Tabulate and plot the held-out answer of every arm at every budget of ``task``."""
+    rows = []
+    for budget, study in COMPARISONS[task].items():
+        summary = report(work, study, out, n_seeds, arms, n_jobs)
+        cache = json.load(open(_held_out_path(work, study, n_seeds)))   # report filled it
+        by_arm = dict(_runs_by_arm(summary['runs'], arms))
+        reference = {r['seed']: r for r in by_arm.get(REFERENCE_ARM, [])}
+        for arm, rs in by_arm.items():
+            scoring = GAConfig.from_dict(
+                json.load(open(os.path.join(work, f"{rs[0]['run_id']}.json")))['config']).scoring
+            versus = [paired_difference(_validation(cache, r['answer_genes'], scoring)[0],
+                                        _validation(cache, reference[r['seed']]['answer_genes'],
+                                                    scoring)[0])
+                      for r in rs if r['seed'] in reference]
+            a = [r['answer'] for r in rs]
+            times = [x['expected_time_s'] for x in a]
+            gain = [x['minus_grandparent_s'] for x in a]
+            rows.append({
+                'budget': budget, 'study': study, 'arm': arm, 'seeds': [r['seed'] for r in rs],
+                'attempts': float(np.mean([r['n_attempts'] for r in rs])),
+                'time_s': float(np.mean(times)), 'time_se_s': _se(times),
+                'success_rate': float(np.mean([x['success_rate'] for x in a])),
+                'mean_force_n': float(np.mean([x['mean_force_n'] for x in a])),
+                'minus_grandparent_s': float(np.mean(gain)), 'minus_grandparent_se_s': _se(gain),
+                'worse_than_grandparent': sum(x['minus_grandparent_s']
+                                              > 2 * x['minus_grandparent_se_s'] for x in a),
+                'minus_reference_s': float(np.mean([d for d, _ in versus])) if versus
+                else math.nan,
+                'minus_reference_se_s': _se([d for d, _ in versus]),
+                'better_than_reference': sum(d < -2 * se for d, se in versus),
+                'worse_than_reference': sum(d > 2 * se for d, se in versus),
+                'grandparent_time_s': rs[0]['grandparent']['expected_time_s'],
+                'self_estimate_s': float(np.mean([r['ga_self_estimate_s'] for r in rs]))})
+    with open(os.path.join(out, f'{task}_compare.json'), 'w') as f:
+        json.dump(rows, f, indent=1)
+    print_comparison(rows)
+    plot_comparison(task, rows, arms, os.path.join(out, f'{task}_compare.png'))
+    return rows
+
+
+def print_comparison(rows):
+    """Print the comparison table (markdown): one row per budget and arm."""
+    print(f'| budget | arm | seeds | attempts | answer held out (s) | success | force (N) | '
+          f'minus grandparent (s) | worse than gp by 2 SE | minus {REFERENCE_ARM} (s) | '
+          f'better / worse than it by 2 SE | self-estimate (s) |')
+    print('|---:|---|---:|---:|---:|---:|---:|---:|:---:|---:|:---:|---:|')
+    for r in rows:
+        versus = '-' if r['arm'] == REFERENCE_ARM else (
+            f"{r['minus_reference_s']:+.2f} +- {r['minus_reference_se_s']:.2f}")
+        counts = '-' if r['arm'] == REFERENCE_ARM else (
+            f"{r['better_than_reference']} / {r['worse_than_reference']}")
+        print(f"| {r['budget']} | {r['arm']} | {len(r['seeds'])} | {r['attempts']:.0f} | "
+              f"{r['time_s']:.2f} +- {r['time_se_s']:.2f} | {r['success_rate']:.0%} | "
+              f"{r['mean_force_n']:.2f} | {r['minus_grandparent_s']:+.2f} +- "
+              f"{r['minus_grandparent_se_s']:.2f} | {r['worse_than_grandparent']} | {versus} | "
+              f"{counts} | {r['self_estimate_s']:.2f} |")
+
+
+def plot_comparison(task, rows, arms, path):
+    """Held-out time of the answer against the budget, per arm; the grandparent as a line."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for i, arm in enumerate(arms):
+        mine = sorted((r for r in rows if r['arm'] == arm), key=lambda r: r['budget'])
+        if mine:
+            ax.errorbar([r['attempts'] for r in mine], [r['time_s'] for r in mine],
+                        yerr=[r['time_se_s'] for r in mine], color=f'C{i}', marker='o',
+                        capsize=3, label=arm)
+    ax.axhline(rows[0]['grandparent_time_s'], color='k', linestyle='--',
+               label='grandparent')
+    ax.set_xscale('log')
+    ax.set_xlabel('attempts per run (search + verification)')
+    ax.set_ylabel('answer: expected time held out (s), failure = t_max')
+    ax.set_title(f'{task}: answer on held-out offsets vs budget (mean +- SE over seeds)')
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _se(values):
@@ -409,11 +503,13 @@ def plot(summary, arms, path):
 def main(argv=None):
     """Run or report the study."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('command', choices=('run', 'report'))
-    parser.add_argument('--study', nargs='+', choices=sorted(STUDIES), required=True,
+    parser.add_argument('command', choices=('run', 'report', 'compare'))
+    parser.add_argument('--study', nargs='+', choices=sorted(STUDIES),
                         help='run: one or more, their jobs queued in this order; report: one')
-    parser.add_argument('--arms', nargs='+', default=['paper', 'robust'],
-                        choices=sorted(ARMS))
+    parser.add_argument('--task', choices=sorted(COMPARISONS),
+                        help="compare: the task whose budgets' studies are compared")
+    parser.add_argument('--arms', nargs='+', choices=sorted(ARMS),
+                        help="default: paper robust (compare: issue 11's six arms)")
     parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3, 4, 5])
     parser.add_argument('--work', required=True, help="folder of the runs' stores and JSON")
     parser.add_argument('--jobs', type=int, default=2)
@@ -421,6 +517,16 @@ def main(argv=None):
     parser.add_argument('--out', default='docs/study_answers')
     args = parser.parse_args(argv)
     os.makedirs(args.work, exist_ok=True)
+    if args.arms is None:
+        args.arms = list(COMPARE_ARMS) if args.command == 'compare' else ['paper', 'robust']
+    if args.command == 'compare':
+        if args.task is None:
+            parser.error('compare needs --task')
+        os.makedirs(args.out, exist_ok=True)
+        compare(args.work, args.task, args.out, args.held_out, args.arms, args.jobs)
+        return 0
+    if not args.study:
+        parser.error(f'{args.command} needs --study')
     if args.command == 'run':
         jobs = [(study, arm, seed, args.work) for study in args.study
                 for seed in args.seeds for arm in args.arms]
