@@ -1,6 +1,7 @@
 """Assembly tasks as plug-ins of the simulated cell."""
 
 from masl_ros.tasks import pentagon_puzzle  # noqa: F401  (registers the task)
+from masl_ros.tasks import sun_gear  # noqa: F401  (registers the task)
 from masl_ros.tasks import valve_body  # noqa: F401  (registers the task)
 from masl_ros.tasks.base import get_task, register_task, Task, task_names
 

@@ -89,6 +89,36 @@ def tool_down_pose(position):
     return pose
 
 
+def rotation_z(angle_rad):
+    """Return the 3x3 rotation by ``angle_rad`` about z."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def tool_x_angle_rad(rotation):
+    """Return the world angle about z of the tool's +x axis for a TCP rotation (3x3)."""
+    tool_x = rotation @ np.array([1.0, 0.0, 0.0])
+    return math.atan2(tool_x[1], tool_x[0])
+
+
+def perturbed_start_pose(task, rng):
+    """
+    Return ``task``'s home pose shifted on world x, y and rotated about world z.
+
+    The offsets are the task's ``nominal_offset_xy_m`` plus uniform draws in
+    +-``offset_range_m`` (x, then y), and ``nominal_rotation_rad`` plus a uniform draw in
+    +-``rotation_range_rad``, in that order from ``rng``.
+    """
+    pose = task.home_pose()
+    offset = task.nominal_offset_xy_m + rng.uniform(-task.offset_range_m,
+                                                    task.offset_range_m, size=2)
+    rotation_rad = task.nominal_rotation_rad + rng.uniform(-task.rotation_range_rad,
+                                                           task.rotation_range_rad)
+    pose[:2, 3] += offset
+    pose[:3, :3] = rotation_z(rotation_rad) @ pose[:3, :3]
+    return pose
+
+
 class Task(abc.ABC):
     """
     An assembly the cell can run: fixture, tool, start uncertainty and success judgement.

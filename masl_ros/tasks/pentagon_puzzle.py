@@ -7,16 +7,12 @@ import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.box_walls import polygon_hole_boxes, static_boxes
-from masl_ros.tasks.base import register_task, soft_contacts, Task, tool_down_pose
+from masl_ros.tasks.base import (perturbed_start_pose, register_task, soft_contacts, Task,
+                                 tool_down_pose, tool_x_angle_rad)
 
 SIDES = 5
 SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
 HALF_SECTOR_RAD = SECTOR_RAD / 2.0
-
-
-def _rotation_z(angle_rad):
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 @register_task
@@ -114,14 +110,9 @@ class PentagonPuzzle(Task):
         """Only the piece touches the housing."""
         return ['piece']
 
-    def _vertex_angle_rad(self, rotation):
-        """Return the world angle of the piece's vertex 0 (tool +x) for a TCP rotation."""
-        vertex = rotation @ np.array([1.0, 0.0, 0.0])
-        return math.atan2(vertex[1], vertex[0])
-
     def build(self, client, robot):
         """Create the housing (pocket, ledge, chamfered lip, floor) and soft piece contact."""
-        pocket_vertex_rad = self._vertex_angle_rad(self.home_pose()[:3, :3])
+        pocket_vertex_rad = tool_x_angle_rad(self.home_pose()[:3, :3])
         wall_m = 0.008
         lip_sides = 16
         boxes = polygon_hole_boxes(SIDES, self.pocket_inradius_m,
@@ -151,21 +142,14 @@ class PentagonPuzzle(Task):
 
     def start_pose(self, rng):
         """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
-        pose = self.home_pose()
-        offset = self.nominal_offset_xy_m + rng.uniform(-self.offset_range_m,
-                                                        self.offset_range_m, size=2)
-        rotation_rad = self.nominal_rotation_rad + rng.uniform(-self.rotation_range_rad,
-                                                               self.rotation_range_rad)
-        pose[:2, 3] += offset
-        pose[:3, :3] = _rotation_z(rotation_rad) @ pose[:3, :3]
-        return pose
+        return perturbed_start_pose(self, rng)
 
     def rotation_error_rad(self, robot):
         """Return the piece's rotation from the pocket's, wrapped to +-36 degrees."""
         _, quaternion = robot.tcp_pose()
         rotation = np.array(pybullet.getMatrixFromQuaternion(quaternion)).reshape(3, 3)
-        error = (self._vertex_angle_rad(rotation)
-                 - self._vertex_angle_rad(self.home_pose()[:3, :3]))
+        error = (tool_x_angle_rad(rotation)
+                 - tool_x_angle_rad(self.home_pose()[:3, :3]))
         return (error + HALF_SECTOR_RAD) % SECTOR_RAD - HALF_SECTOR_RAD
 
     def is_assembled(self, client, robot):

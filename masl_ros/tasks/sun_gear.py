@@ -1,0 +1,261 @@
+"""The sun gear: a 31-tooth sun gear through a round hub, turned to mesh three free planets."""
+
+import math
+
+import numpy as np
+import pybullet
+
+from masl_ros.genes import Primitive, stage_genes
+from masl_ros.sim.box_walls import Box, polygon_hole_boxes, static_boxes
+from masl_ros.tasks.base import (perturbed_start_pose, register_task, soft_contacts, Task,
+                                 tool_down_pose, tool_x_angle_rad)
+
+SUN_TEETH = 31                 # the paper's sun gear
+PLANET_TEETH = 15              # a hub and 15 teeth: pybullet's 16 shapes of one compound
+PLANETS = 3
+SUN_PITCH_RAD = 2.0 * math.pi / SUN_TEETH
+PLANET_PITCH_RAD = 2.0 * math.pi / PLANET_TEETH
+ADDENDUM = 1.0                 # tip radius = pitch radius + ADDENDUM module
+DEDENDUM = 1.25                # root radius = pitch radius - DEDENDUM module
+HUB_SIDES = 32                 # the hub's round opening, a 32-gon of boxes
+PLANET_MASS_KG = 0.02
+PLANET_FLOAT_M = 0.0005        # planets' gap above the carrier floor
+PLATE_GAP_M = 0.0003           # planets' gap below the hub plate
+
+
+def _gear_tooth_boxes(teeth, module_m, tooth_width_m, length_m, phase_rad):
+    """Return the boxes of a straight-toothed gear's teeth (local frame, z 0..length)."""
+    pitch_radius_m = module_m * teeth / 2.0
+    root_m = pitch_radius_m - DEDENDUM * module_m
+    tip_m = pitch_radius_m + ADDENDUM * module_m
+    boxes = []
+    for k in range(teeth):
+        angle = phase_rad + 2.0 * math.pi * k / teeth
+        middle_m = (root_m + tip_m) / 2.0
+        boxes.append(Box(((tip_m - root_m) / 2.0, tooth_width_m / 2.0, length_m / 2.0),
+                         (middle_m * math.cos(angle), middle_m * math.sin(angle), 0.0),
+                         tuple(pybullet.getQuaternionFromEuler([0.0, 0.0, angle]))))
+    return boxes
+
+
+@register_task
+class SunGear(Task):
+    """
+    A 31-tooth sun gear into the middle of three free planet gears (paper Fig. 11).
+
+    Straight-sided teeth of module ``module_m`` (boxes, no chamfer) on a hub cylinder at
+    the root radius; each tooth is half the circular pitch less half of ``backlash_m``
+    wide, so a meshing pair has ``backlash_m`` of play at the pitch circle. Three
+    planets (:data:`PLANET_TEETH` teeth, ``planet_face_width_m`` thick) turn freely on
+    pins in the carrier, at the pitch-circle centre distance, 120 degrees apart, against
+    a joint friction of ``planet_friction_nm``; they start phased so that the sun at its
+    home rotation meshes all three. Above the planets a hub plate ``hub_depth_m`` thick
+    has a round opening (no chamfer) whose diameter is the sun's tip diameter plus
+    ``hub_clearance_m``: the sun goes through it onto the planets' top faces and can
+    only go deeper turned to mesh all three (every 360/31 degrees).
+    Start uncertainty: lateral offsets uniform in [-offset_range_m, offset_range_m] on
+    world x and y and a rotation uniform in [-rotation_range_rad, rotation_range_rad]
+    about world z, added to ``nominal_offset_xy_m`` and ``nominal_rotation_rad``.
+    Assembled when the sun's bottom face is at least ``insertion_depth_m`` below the
+    planets' top faces (only a sun meshing all three gets there).
+    """
+
+    name = 'sun_gear'
+    tool_file = 'tool_sun_gear.urdf.xml'
+
+    def __init__(self, module_m=0.001, backlash_m=0.0008, sun_length_m=0.01,
+                 planet_face_width_m=0.006, planet_friction_nm=0.01, hub_depth_m=0.002,
+                 hub_clearance_m=0.0006, fixture_position=(0.5, 0.0, 0.2),
+                 approach_gap_m=0.001, offset_range_m=0.001, rotation_range_rad=0.3,
+                 nominal_offset_xy_m=(0.0, 0.0), nominal_rotation_rad=0.0,
+                 insertion_depth_m=0.0015, contact_stiffness_n_m=3e3, friction=0.3):
+        positive = {'module_m': module_m, 'backlash_m': backlash_m, 'sun_length_m':
+                    sun_length_m, 'planet_face_width_m': planet_face_width_m,
+                    'hub_depth_m': hub_depth_m, 'hub_clearance_m': hub_clearance_m,
+                    'insertion_depth_m': insertion_depth_m}
+        for option, value in positive.items():
+            if value <= 0:
+                raise ValueError(f'{option}={value} must be > 0')
+        for option, value in {'offset_range_m': offset_range_m,
+                              'rotation_range_rad': rotation_range_rad,
+                              'planet_friction_nm': planet_friction_nm}.items():
+            if value < 0:
+                raise ValueError(f'{option}={value} must be >= 0')
+        circular_pitch_m = math.pi * module_m
+        if backlash_m >= circular_pitch_m:
+            raise ValueError(f'backlash_m={backlash_m} leaves no teeth; allowed (0, the '
+                             f'circular pitch {circular_pitch_m:.5f} m)')
+        if insertion_depth_m >= planet_face_width_m:
+            raise ValueError(f'insertion_depth_m={insertion_depth_m}; allowed (0, '
+                             f'planet_face_width_m={planet_face_width_m})')
+        reach_m = hub_depth_m + PLATE_GAP_M + insertion_depth_m
+        if sun_length_m <= reach_m:
+            raise ValueError(f'sun_length_m={sun_length_m} is too short to reach '
+                             f'insertion_depth_m below the planets; allowed > {reach_m:.4f}')
+        self.module_m = module_m
+        self.backlash_m = backlash_m
+        self.tooth_width_m = (circular_pitch_m - backlash_m) / 2.0
+        self.sun_pitch_radius_m = module_m * SUN_TEETH / 2.0
+        self.sun_tip_radius_m = self.sun_pitch_radius_m + ADDENDUM * module_m
+        self.planet_pitch_radius_m = module_m * PLANET_TEETH / 2.0
+        self.centre_distance_m = self.sun_pitch_radius_m + self.planet_pitch_radius_m
+        self.hub_radius_m = self.sun_tip_radius_m + hub_clearance_m / 2.0
+        self.sun_length_m = sun_length_m
+        self.planet_face_width_m = planet_face_width_m
+        self.planet_friction_nm = planet_friction_nm
+        self.hub_depth_m = hub_depth_m
+        self.fixture_position = np.asarray(fixture_position, dtype=float)
+        self.approach_gap_m = approach_gap_m
+        self.offset_range_m = offset_range_m
+        self.rotation_range_rad = rotation_range_rad
+        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
+        self.nominal_rotation_rad = float(nominal_rotation_rad)
+        self.insertion_depth_m = insertion_depth_m
+        self.contact_stiffness_n_m = contact_stiffness_n_m
+        self.friction = friction
+
+    @property
+    def planet_top_z(self):
+        """World height of the planets' top faces, where the sun meets them."""
+        return self.fixture_position[2] + PLANET_FLOAT_M + self.planet_face_width_m
+
+    @property
+    def top_z(self):
+        """World height of the hub plate's top face."""
+        return self.planet_top_z + PLATE_GAP_M + self.hub_depth_m
+
+    def planet_centre(self, k):
+        """Return the world (x, y) of planet ``k``'s axis (planet 0 on world +x)."""
+        angle = 2.0 * math.pi * k / PLANETS
+        return self.fixture_position[:2] + self.centre_distance_m * np.array(
+            [math.cos(angle), math.sin(angle)])
+
+    def planet_phase_rad(self, k):
+        """
+        Return planet ``k``'s start rotation (world angle of its tooth 0) meshing the home sun.
+
+        Along the line of centres the sun's tooth phase s (in pitches, 0 = a tooth pointing
+        at the planet) and the planet's q (0 = a tooth pointing at the sun) add up to 1/2 in
+        mesh, and rolling keeps s + q: so q = 1/2 - s.
+        """
+        towards_rad = 2.0 * math.pi * k / PLANETS
+        sun_rad = tool_x_angle_rad(self.home_pose()[:3, :3])
+        s = ((towards_rad - sun_rad) / SUN_PITCH_RAD) % 1.0
+        return towards_rad + math.pi - (0.5 - s) * PLANET_PITCH_RAD
+
+    def tool_substitutions(self):
+        """Return the sun's hub and tooth sizes and tooth centres for the tool fragment."""
+        root_m = self.sun_pitch_radius_m - DEDENDUM * self.module_m
+        values = {'SUN_ROOT_RADIUS': root_m, 'SUN_LENGTH': self.sun_length_m,
+                  'SUN_MID': self.sun_length_m / 2.0,
+                  'SUN_TOOTH_RADIAL': self.sun_tip_radius_m - root_m,
+                  'SUN_TOOTH_WIDTH': self.tooth_width_m}
+        middle_m = (root_m + self.sun_tip_radius_m) / 2.0
+        for k in range(SUN_TEETH):
+            values[f'SUN_TOOTH_{k}_X'] = middle_m * math.cos(k * SUN_PITCH_RAD)
+            values[f'SUN_TOOTH_{k}_Y'] = middle_m * math.sin(k * SUN_PITCH_RAD)
+        return values
+
+    def contact_links(self):
+        """Only the sun touches the carrier."""
+        return ['sun']
+
+    def build(self, client, robot):
+        """Create the carrier floor, the hub plate and the three free planets."""
+        plate_bottom_m = self.planet_top_z + PLATE_GAP_M - self.fixture_position[2]
+        wall_m = self.centre_distance_m + self.planet_pitch_radius_m + 0.01 - self.hub_radius_m
+        plate = static_boxes(client, self.fixture_position, polygon_hole_boxes(
+            HUB_SIDES, self.hub_radius_m, 0.0, plate_bottom_m,
+            self.top_z - self.fixture_position[2], wall_m), (0.55, 0.6, 0.65, 1.0))
+        floor_half_m = self.hub_radius_m + wall_m
+        floor = static_boxes(client, self.fixture_position, [Box(
+            (floor_half_m, floor_half_m, 0.005), (0.0, 0.0, -0.005), (0.0, 0.0, 0.0, 1.0))],
+            (0.12, 0.12, 0.14, 1.0))
+        self.planets = [self._planet(client, k) for k in range(PLANETS)]
+        self.bodies = plate + floor + self.planets
+        soft_contacts(client, robot, 'sun', self.bodies, self.contact_stiffness_n_m,
+                      self.friction)
+
+    def _planet(self, client, k):
+        """Return a planet: a static pin (visual only) and the gear on a revolute joint."""
+        length_m = self.planet_face_width_m
+        root_m = self.planet_pitch_radius_m - DEDENDUM * self.module_m
+        boxes = _gear_tooth_boxes(PLANET_TEETH, self.module_m, self.tooth_width_m, length_m,
+                                  0.0)
+        types = [pybullet.GEOM_CYLINDER] + [pybullet.GEOM_BOX] * len(boxes)
+        shapes = dict(shapeTypes=types, radii=[root_m] + [0.0] * len(boxes),
+                      lengths=[length_m] + [0.0] * len(boxes),
+                      halfExtents=[[0.0] * 3] + [box.half_extents_m for box in boxes])
+        origins = [[0.0, 0.0, 0.0]] + [box.position_m for box in boxes]
+        turns = [[0.0, 0.0, 0.0, 1.0]] + [box.orientation for box in boxes]
+        gear = pybullet.createCollisionShapeArray(
+            **shapes, collisionFramePositions=origins, collisionFrameOrientations=turns,
+            physicsClientId=client)
+        visual = pybullet.createVisualShapeArray(
+            **shapes, visualFramePositions=origins, visualFrameOrientations=turns,
+            physicsClientId=client)
+        pin = pybullet.createVisualShape(pybullet.GEOM_CYLINDER, radius=0.002,
+                                         length=length_m + 0.004,
+                                         rgbaColor=(0.3, 0.3, 0.32, 1.0),
+                                         physicsClientId=client)
+        centre_z = self.planet_top_z - length_m / 2.0
+        body = pybullet.createMultiBody(
+            0.0, -1, pin, basePosition=[*self.planet_centre(k), centre_z],
+            linkMasses=[PLANET_MASS_KG], linkCollisionShapeIndices=[gear],
+            linkVisualShapeIndices=[visual], linkPositions=[[0.0, 0.0, 0.0]],
+            linkOrientations=[pybullet.getQuaternionFromEuler(
+                [0.0, 0.0, self.planet_phase_rad(k)])],
+            linkInertialFramePositions=[[0.0, 0.0, 0.0]],
+            linkInertialFrameOrientations=[[0.0, 0.0, 0.0, 1.0]], linkParentIndices=[0],
+            linkJointTypes=[pybullet.JOINT_REVOLUTE], linkJointAxis=[[0.0, 0.0, 1.0]],
+            physicsClientId=client)
+        pybullet.changeVisualShape(body, 0, rgbaColor=(0.7, 0.72, 0.78, 1.0),
+                                   physicsClientId=client)
+        # Joint friction: a velocity motor holding zero speed with at most this torque.
+        pybullet.setJointMotorControl2(body, 0, pybullet.VELOCITY_CONTROL, targetVelocity=0.0,
+                                       force=self.planet_friction_nm, physicsClientId=client)
+        return body
+
+    def home_pose(self):
+        """Sun bottom face ``approach_gap_m`` above the hub's centre, rotation meshing."""
+        return tool_down_pose([*self.fixture_position[:2], self.top_z + self.approach_gap_m])
+
+    def start_pose(self, rng):
+        """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
+        return perturbed_start_pose(self, rng)
+
+    def planet_rotations_rad(self, client):
+        """Return how far each planet has turned from its start (rad)."""
+        return [pybullet.getJointState(body, 0, physicsClientId=client)[0]
+                for body in self.planets]
+
+    def is_assembled(self, client, robot):
+        """Sun bottom face at least the insertion depth below the planets' top faces."""
+        tip, _ = robot.tcp_pose()
+        depth_m = self.planet_top_z - tip[2]
+        lateral_m = np.linalg.norm(tip[:2] - self.fixture_position[:2])
+        turned = ', '.join(f'{math.degrees(a):+.1f}' for a in self.planet_rotations_rad(client))
+        return depth_m >= self.insertion_depth_m, (
+            f'sun {depth_m * 1e3:.2f} mm into the planets, {lateral_m * 1e3:.2f} mm off the '
+            f'axis; planets turned {turned} deg')
+
+
+def sun_gear_reference_genes():
+    """
+    Return a hand-written 2-stage sequence for the sun gear (the grandparent), 40 floats.
+
+    Stage 0, spiral at 5 N into the hub's opening: 2.5 mm (the 1 mm gap plus 1.5 mm of the
+    2 mm hub), radius 1.5 mm in 6 turns (0.25 mm pitch, under the opening's 0.4 mm
+    clearance) at 10 mm/s. Stage 1, rotational search at 5 N, +-0.125 rad (more than half
+    a tooth pitch, 0.101 rad, either way) at 0.5 rad/s, 3 sweeps, no hopping, until 2.5 mm
+    further (the 0.8 mm left to the planets plus 1.7 mm into the mesh).
+    """
+    return np.concatenate([
+        stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=10.0,
+                    force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.0025,
+                    radius_m=0.0015, speed_m_s=0.01, turns=6.0),
+        stage_genes(Primitive.RADIAL_SEARCH, force_n=5.0, timeout_s=10.0,
+                    force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.0025,
+                    range_rad=0.25, speed_rad_s=0.5, hop_amplitude_m=0.0,
+                    hop_frequency_hz=0.0, sweeps=3.0),
+    ])
