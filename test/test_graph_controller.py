@@ -51,7 +51,8 @@ def test_a_gene_sequence_comes_back_as_a_result_with_its_ids(cell):
     ({'genes': [9.0] + [0.0] * 19}, 'primitive id'),
     ({'genes': valve_body_reference_genes().tolist()[:6] + [0.5]
       + valve_body_reference_genes().tolist()[7:]}, 'outside'),
-    ({'task': 'sun_gear'}, "unknown task 'sun_gear'; known tasks: pentagon_puzzle, valve_body"),
+    ({'task': 'gearbox'},
+     "unknown task 'gearbox'; known tasks: pentagon_puzzle, sun_gear, valve_body"),
     ({'task': 'pentagon_puzzle'},
      "task 'pentagon_puzzle' is not this cell's: it runs 'valve_body'"),
 ])

@@ -55,7 +55,7 @@ def test_tasks_are_plug_ins_looked_up_by_name():
     assert 'valve_body' in task_names()
     assert get_task('valve_body', clearance_m=0.0005).hole_radius_m == pytest.approx(0.00625)
     with pytest.raises(ValueError, match='known tasks: .*valve_body'):
-        get_task('sun_gear')
+        get_task('gearbox')
 
 
 def test_task_options_are_checked():

@@ -16,7 +16,7 @@ PLANETS = 3
 SUN_PITCH_RAD = 2.0 * math.pi / SUN_TEETH
 PLANET_PITCH_RAD = 2.0 * math.pi / PLANET_TEETH
 ADDENDUM = 1.0                 # tip radius = pitch radius + ADDENDUM module
-DEDENDUM = 1.25                # root radius = pitch radius - DEDENDUM module
+DEDENDUM = 1.4                 # root radius = pitch radius - DEDENDUM module (standard 1.25)
 HUB_SIDES = 32                 # the hub's round opening, a 32-gon of boxes
 PLANET_MASS_KG = 0.02
 PLANET_FLOAT_M = 0.0005        # planets' gap above the carrier floor
@@ -63,7 +63,7 @@ class SunGear(Task):
     name = 'sun_gear'
     tool_file = 'tool_sun_gear.urdf.xml'
 
-    def __init__(self, module_m=0.001, backlash_m=0.0008, sun_length_m=0.01,
+    def __init__(self, module_m=0.001, backlash_m=0.001, sun_length_m=0.01,
                  planet_face_width_m=0.006, planet_friction_nm=0.01, hub_depth_m=0.002,
                  hub_clearance_m=0.0006, fixture_position=(0.5, 0.0, 0.2),
                  approach_gap_m=0.001, offset_range_m=0.001, rotation_range_rad=0.3,
@@ -183,9 +183,9 @@ class SunGear(Task):
         boxes = _gear_tooth_boxes(PLANET_TEETH, self.module_m, self.tooth_width_m, length_m,
                                   0.0)
         types = [pybullet.GEOM_CYLINDER] + [pybullet.GEOM_BOX] * len(boxes)
-        shapes = dict(shapeTypes=types, radii=[root_m] + [0.0] * len(boxes),
-                      lengths=[length_m] + [0.0] * len(boxes),
-                      halfExtents=[[0.0] * 3] + [box.half_extents_m for box in boxes])
+        shapes = {'shapeTypes': types, 'radii': [root_m] + [0.0] * len(boxes),
+                  'lengths': [length_m] + [0.0] * len(boxes),
+                  'halfExtents': [[0.0] * 3] + [box.half_extents_m for box in boxes]}
         origins = [[0.0, 0.0, 0.0]] + [box.position_m for box in boxes]
         turns = [[0.0, 0.0, 0.0, 1.0]] + [box.orientation for box in boxes]
         gear = pybullet.createCollisionShapeArray(
@@ -245,15 +245,16 @@ def sun_gear_reference_genes():
     Return a hand-written 2-stage sequence for the sun gear (the grandparent), 40 floats.
 
     Stage 0, spiral at 5 N into the hub's opening: 2.5 mm (the 1 mm gap plus 1.5 mm of the
-    2 mm hub), radius 1.5 mm in 6 turns (0.25 mm pitch, under the opening's 0.4 mm
-    clearance) at 10 mm/s. Stage 1, rotational search at 5 N, +-0.125 rad (more than half
-    a tooth pitch, 0.101 rad, either way) at 0.5 rad/s, 3 sweeps, no hopping, until 2.5 mm
-    further (the 0.8 mm left to the planets plus 1.7 mm into the mesh).
+    2 mm hub), radius 2 mm (the start offsets reach 1.41 mm) in 8 turns (0.25 mm pitch,
+    under the opening's 0.6 mm clearance) at 10 mm/s. Stage 1, rotational search at 5 N,
+    +-0.125 rad (more than half a tooth pitch, 0.101 rad, either way) at 0.5 rad/s,
+    3 sweeps, no hopping, until 2.5 mm further (the 0.8 mm left to the planets plus
+    1.7 mm into the mesh).
     """
     return np.concatenate([
         stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=10.0,
                     force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.0025,
-                    radius_m=0.0015, speed_m_s=0.01, turns=6.0),
+                    radius_m=0.002, speed_m_s=0.01, turns=8.0),
         stage_genes(Primitive.RADIAL_SEARCH, force_n=5.0, timeout_s=10.0,
                     force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.0025,
                     range_rad=0.25, speed_rad_s=0.5, hop_amplitude_m=0.0,
