@@ -8,9 +8,10 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
-from masl_ros.genes import valve_body_reference_genes
+from masl_ros.genes import STAGE_LENGTH, valve_body_reference_genes
 from masl_ros.nodes.controller import Controller, RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
+from masl_ros.tasks.sun_gear import sun_gear_reference_genes
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 RELIABLE = ReliabilityPolicy.RELIABLE
@@ -136,17 +137,21 @@ def test_cells_in_separate_processes_answer_on_topic_and_service(processes, in_p
     assert answer.result.outcome == TrialResult.INVALID_PARAMETERS
 
 
-def test_a_cell_set_up_for_the_pentagon_puzzle_runs_its_three_stages(in_process):
+@pytest.mark.parametrize('task, options, genes', [
+    ('pentagon_puzzle', '{rotation_range_rad: 0.2}', pentagon_reference_genes()),
+    ('sun_gear', '{offset_range_m: 0.0005}', sun_gear_reference_genes()),
+])
+def test_a_cell_set_up_for_another_task_runs_its_stages(in_process, task, options, genes):
     in_process.add(Controller, namespace='cell_4', parameters={
-        'task': 'pentagon_puzzle', 'task_options': '{rotation_range_rad: 0.2}'})
+        'task': task, 'task_options': options})
     probe = in_process.plain_node('probe')
     client = probe.create_client(RunAttempt, '/cell_4/run_attempt')
-    genes = pentagon_reference_genes().tolist()
+    stage_count = len(genes) // STAGE_LENGTH
     result = call(client, RunAttempt.Request(sequence=sequence(
-        genes=genes, stage_count=3, task='pentagon_puzzle', seed=1))).result
-    assert result.task == 'pentagon_puzzle'
+        genes=genes.tolist(), stage_count=stage_count, task=task, seed=1))).result
+    assert result.task == task
     assert result.outcome == TrialResult.SUCCESS, result.detail
-    assert result.stages_completed == 3
+    assert result.stages_completed == stage_count
 
 
 @pytest.fixture

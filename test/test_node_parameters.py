@@ -66,6 +66,8 @@ def broken_file(tmp_path, node_name, text):
     (Controller, 'controller', 'task_options: "{clearance_m: wide}"',
      "task_options: clearance_m = 'wide' is not allowed: a finite number"),
     (Controller, 'controller', 'wrench_rate_hz: fast', 'wrench_rate_hz: wrong type'),
+    (Controller, 'controller', 'task: sun_gear\ntask_options: "{backlash_m: 0.004}"',
+     'backlash_m=0.004 leaves no teeth'),
     (Controller, 'controller', 'task: gearbox',
      "'gearbox' is not one of pentagon_puzzle, sun_gear, valve_body"),
     (Model, 'model', 'solver: newton', "'newton' is not one of lbfgs"),
@@ -73,9 +75,9 @@ def broken_file(tmp_path, node_name, text):
     (GaDriver, 'ga_driver', 'n_clans: 0', 'n_clans'),
     (GaDriver, 'ga_driver', 'assist: always', "'always' is not one of none"),
     (GaDriver, 'ga_driver', 'task: no_such_task',
-     "'no_such_task' is not one of pentagon_puzzle, valve_body"),
+     "'no_such_task' is not one of pentagon_puzzle, sun_gear, valve_body"),
     (Model, 'model', 'task: no_such_task',
-     "'no_such_task' is not one of '' (empty), pentagon_puzzle, valve_body"),
+     "'no_such_task' is not one of '' (empty), pentagon_puzzle, sun_gear, valve_body"),
 ])
 def test_a_broken_parameter_file_names_the_parameter_and_what_is_allowed(
         node_class, node_name, text, named, ros_domain, tmp_path):

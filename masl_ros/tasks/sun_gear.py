@@ -164,7 +164,7 @@ class SunGear(Task):
         """Create the carrier floor, the hub plate and the three free planets."""
         plate_bottom_m = self.planet_top_z + PLATE_GAP_M - self.fixture_position[2]
         wall_m = self.centre_distance_m + self.planet_pitch_radius_m + 0.01 - self.hub_radius_m
-        plate = static_boxes(client, self.fixture_position, polygon_hole_boxes(
+        self.hub_plate = static_boxes(client, self.fixture_position, polygon_hole_boxes(
             HUB_SIDES, self.hub_radius_m, 0.0, plate_bottom_m,
             self.top_z - self.fixture_position[2], wall_m), (0.55, 0.6, 0.65, 1.0))
         floor_half_m = self.hub_radius_m + wall_m
@@ -172,7 +172,7 @@ class SunGear(Task):
             (floor_half_m, floor_half_m, 0.005), (0.0, 0.0, -0.005), (0.0, 0.0, 0.0, 1.0))],
             (0.12, 0.12, 0.14, 1.0))
         self.planets = [self._planet(client, k) for k in range(PLANETS)]
-        self.bodies = plate + floor + self.planets
+        self.bodies = self.hub_plate + floor + self.planets
         soft_contacts(client, robot, 'sun', self.bodies, self.contact_stiffness_n_m,
                       self.friction)
 
