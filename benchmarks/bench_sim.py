@@ -20,8 +20,12 @@ import pybullet
 
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.sim.cell import Cell, CellSettings
+from masl_ros.tasks.sun_gear import sun_gear_reference_genes
 
 TASK_OPTIONS = {'offset_range_m': 0.003}
+# task -> (options, reference genes); the sweep runs the valve body, the sun gear its default
+TASKS = {'valve_body': (TASK_OPTIONS, valve_body_reference_genes),
+         'sun_gear': ({}, sun_gear_reference_genes)}
 # Where an attempt's wall time goes: (label, function name in the profile, time measure).
 PROFILE_PARTS = (
     ('physics (stepSimulation)', 'stepSimulation', 'tottime'),
@@ -56,10 +60,11 @@ def print_machine_and_settings(attempts):
     print()
 
 
-def measure(settings, attempts):
+def measure(settings, attempts, task='valve_body'):
     """Return (wall s per attempt, real-time factor, physics steps/s, success rate)."""
-    cell = Cell(task='valve_body', settings=settings, **TASK_OPTIONS)
-    genes = valve_body_reference_genes()
+    options, reference_genes = TASKS[task]
+    cell = Cell(task=task, settings=settings, **options)
+    genes = reference_genes()
     start = time.perf_counter()
     results = [cell.run_attempt(genes, seed) for seed in range(attempts)]
     wall_s = time.perf_counter() - start
@@ -118,6 +123,8 @@ def main():
         for name, settings in VARIANTS:
             run = measure(settings, args.attempts)
             best[name] = min(best.get(name, run), run)
+        run = measure(CellSettings(), args.attempts, 'sun_gear')
+        best['sun_gear'] = min(best.get('sun_gear', run), run)
     print(f'fastest of {args.rounds} interleaved rounds of {args.attempts} attempts each')
     print(f'{"variant":58s} {"wall/attempt":>12s} {"RTF":>6s} {"steps/s":>8s} {"success":>7s}')
     for name, settings in VARIANTS:
@@ -125,6 +132,9 @@ def main():
         changed = changed_settings(settings)
         print(f'{name:58s} {wall_s * 1e3:9.1f} ms {rtf:6.1f} {steps_s:8.0f} {success:7.0%}'
               + (f'   {changed}' if changed else ''))
+    wall_s, rtf, steps_s, success = best['sun_gear']
+    print(f'{"sun_gear, default (2 stages, reference genes)":58s} {wall_s * 1e3:9.1f} ms '
+          f'{rtf:6.1f} {steps_s:8.0f} {success:7.0%}')
     print()
     print(f'where a default attempt spends its wall time (cProfile, {args.attempts} attempts; '
           'profiling slows it):')
