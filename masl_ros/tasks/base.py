@@ -101,22 +101,14 @@ def tool_x_angle_rad(rotation):
     return math.atan2(tool_x[1], tool_x[0])
 
 
-def perturbed_start_pose(task, rng):
-    """
-    Return ``task``'s home pose shifted on world x, y and rotated about world z.
-
-    The offsets are the task's ``nominal_offset_xy_m`` plus uniform draws in
-    +-``offset_range_m`` (x, then y), and ``nominal_rotation_rad`` plus a uniform draw in
-    +-``rotation_range_rad``, in that order from ``rng``.
-    """
-    pose = task.home_pose()
-    offset = task.nominal_offset_xy_m + rng.uniform(-task.offset_range_m,
-                                                    task.offset_range_m, size=2)
-    rotation_rad = task.nominal_rotation_rad + rng.uniform(-task.rotation_range_rad,
-                                                           task.rotation_range_rad)
-    pose[:2, 3] += offset
-    pose[:3, :3] = rotation_z(rotation_rad) @ pose[:3, :3]
-    return pose
+def check_signs(positive, non_negative):
+    """Raise ValueError naming the first option in ``positive`` not > 0 or ``non_negative`` < 0."""
+    for option, value in positive.items():
+        if value <= 0:
+            raise ValueError(f'{option}={value} must be > 0')
+    for option, value in non_negative.items():
+        if value < 0:
+            raise ValueError(f'{option}={value} must be >= 0')
 
 
 class Task(abc.ABC):
@@ -154,3 +146,36 @@ class Task(abc.ABC):
     @abc.abstractmethod
     def is_assembled(self, client, robot):
         """Return (assembled, detail) for the current scene."""
+
+
+class OffsetRotatedTask(Task):
+    """
+    A task whose attempt starts at its home pose shifted on world x, y and turned about z.
+
+    The offsets are ``nominal_offset_xy_m`` plus uniform draws in +-``offset_range_m``
+    (x, then y), and ``nominal_rotation_rad`` plus a uniform draw in
+    +-``rotation_range_rad``, in that order from the attempt's generator.
+    """
+
+    def _set_start(self, fixture_position, approach_gap_m, offset_range_m, rotation_range_rad,
+                   nominal_offset_xy_m, nominal_rotation_rad):
+        """Keep the fixture position, the approach gap and the start uncertainty."""
+        check_signs({}, {'offset_range_m': offset_range_m,
+                         'rotation_range_rad': rotation_range_rad})
+        self.fixture_position = np.asarray(fixture_position, dtype=float)
+        self.approach_gap_m = approach_gap_m
+        self.offset_range_m = offset_range_m
+        self.rotation_range_rad = rotation_range_rad
+        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
+        self.nominal_rotation_rad = float(nominal_rotation_rad)
+
+    def start_pose(self, rng):
+        """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
+        pose = self.home_pose()
+        offset = self.nominal_offset_xy_m + rng.uniform(-self.offset_range_m,
+                                                        self.offset_range_m, size=2)
+        rotation_rad = self.nominal_rotation_rad + rng.uniform(-self.rotation_range_rad,
+                                                               self.rotation_range_rad)
+        pose[:2, 3] += offset
+        pose[:3, :3] = rotation_z(rotation_rad) @ pose[:3, :3]
+        return pose

@@ -7,8 +7,8 @@ import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.box_walls import polygon_hole_boxes, static_boxes
-from masl_ros.tasks.base import (perturbed_start_pose, register_task, soft_contacts, Task,
-                                 tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task,
+                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
 
 SIDES = 5
 SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
@@ -16,7 +16,7 @@ HALF_SECTOR_RAD = SECTOR_RAD / 2.0
 
 
 @register_task
-class PentagonPuzzle(Task):
+class PentagonPuzzle(OffsetRotatedTask):
     """
     A pentagonal prism into a housing: a round, chamfered lip over a pentagonal pocket.
 
@@ -41,18 +41,12 @@ class PentagonPuzzle(Task):
                  approach_gap_m=0.001, offset_range_m=0.002, rotation_range_rad=0.35,
                  nominal_offset_xy_m=(0.0, 0.0), nominal_rotation_rad=0.0,
                  insertion_depth_m=0.0005, contact_stiffness_n_m=1e4, friction=0.3):
-        positive = {'piece_inradius_m': piece_inradius_m, 'piece_length_m': piece_length_m,
-                    'lip_clearance_m': lip_clearance_m, 'pocket_clearance_m':
-                    pocket_clearance_m, 'lip_depth_m': lip_depth_m,
-                    'pocket_depth_m': pocket_depth_m}
-        for option, value in positive.items():
-            if value <= 0:
-                raise ValueError(f'{option}={value} must be > 0')
-        for option, value in {'offset_range_m': offset_range_m,
-                              'rotation_range_rad': rotation_range_rad,
-                              'lip_chamfer_m': lip_chamfer_m}.items():
-            if value < 0:
-                raise ValueError(f'{option}={value} must be >= 0')
+        check_signs({'piece_inradius_m': piece_inradius_m, 'piece_length_m': piece_length_m,
+                     'lip_clearance_m': lip_clearance_m, 'pocket_clearance_m':
+                     pocket_clearance_m, 'lip_depth_m': lip_depth_m,
+                     'pocket_depth_m': pocket_depth_m}, {'lip_chamfer_m': lip_chamfer_m})
+        self._set_start(fixture_position, approach_gap_m, offset_range_m, rotation_range_rad,
+                        nominal_offset_xy_m, nominal_rotation_rad)
         self.piece_inradius_m = piece_inradius_m
         self.piece_circumradius_m = piece_inradius_m / math.cos(HALF_SECTOR_RAD)
         self.lip_radius_m = self.piece_circumradius_m + lip_clearance_m / 2.0
@@ -68,12 +62,6 @@ class PentagonPuzzle(Task):
         self.lip_depth_m = lip_depth_m
         self.lip_chamfer_m = lip_chamfer_m
         self.pocket_depth_m = pocket_depth_m
-        self.fixture_position = np.asarray(fixture_position, dtype=float)
-        self.approach_gap_m = approach_gap_m
-        self.offset_range_m = offset_range_m
-        self.rotation_range_rad = rotation_range_rad
-        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
-        self.nominal_rotation_rad = float(nominal_rotation_rad)
         self.insertion_depth_m = insertion_depth_m
         self.contact_stiffness_n_m = contact_stiffness_n_m
         self.friction = friction
@@ -139,10 +127,6 @@ class PentagonPuzzle(Task):
     def home_pose(self):
         """Piece end face ``approach_gap_m`` above the lip's centre, rotation matching."""
         return tool_down_pose([*self.fixture_position[:2], self.top_z + self.approach_gap_m])
-
-    def start_pose(self, rng):
-        """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
-        return perturbed_start_pose(self, rng)
 
     def rotation_error_rad(self, robot):
         """Return the piece's rotation from the pocket's, wrapped to +-36 degrees."""

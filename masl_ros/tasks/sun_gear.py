@@ -7,8 +7,8 @@ import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.box_walls import Box, polygon_hole_boxes, static_boxes
-from masl_ros.tasks.base import (perturbed_start_pose, register_task, soft_contacts, Task,
-                                 tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task,
+                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
 
 SUN_TEETH = 31                 # the paper's sun gear
 PLANET_TEETH = 15              # a hub and 15 teeth: pybullet's 16 shapes of one compound
@@ -39,7 +39,7 @@ def _gear_tooth_boxes(teeth, module_m, tooth_width_m, length_m, phase_rad):
 
 
 @register_task
-class SunGear(Task):
+class SunGear(OffsetRotatedTask):
     """
     A 31-tooth sun gear into the middle of three free planet gears (paper Fig. 11).
 
@@ -69,18 +69,13 @@ class SunGear(Task):
                  approach_gap_m=0.001, offset_range_m=0.001, rotation_range_rad=0.3,
                  nominal_offset_xy_m=(0.0, 0.0), nominal_rotation_rad=0.0,
                  insertion_depth_m=0.0015, contact_stiffness_n_m=3e3, friction=0.3):
-        positive = {'module_m': module_m, 'backlash_m': backlash_m, 'sun_length_m':
-                    sun_length_m, 'planet_face_width_m': planet_face_width_m,
-                    'hub_depth_m': hub_depth_m, 'hub_clearance_m': hub_clearance_m,
-                    'insertion_depth_m': insertion_depth_m}
-        for option, value in positive.items():
-            if value <= 0:
-                raise ValueError(f'{option}={value} must be > 0')
-        for option, value in {'offset_range_m': offset_range_m,
-                              'rotation_range_rad': rotation_range_rad,
-                              'planet_friction_nm': planet_friction_nm}.items():
-            if value < 0:
-                raise ValueError(f'{option}={value} must be >= 0')
+        check_signs({'module_m': module_m, 'backlash_m': backlash_m, 'sun_length_m':
+                     sun_length_m, 'planet_face_width_m': planet_face_width_m,
+                     'hub_depth_m': hub_depth_m, 'hub_clearance_m': hub_clearance_m,
+                     'insertion_depth_m': insertion_depth_m},
+                    {'planet_friction_nm': planet_friction_nm})
+        self._set_start(fixture_position, approach_gap_m, offset_range_m, rotation_range_rad,
+                        nominal_offset_xy_m, nominal_rotation_rad)
         circular_pitch_m = math.pi * module_m
         if backlash_m >= circular_pitch_m:
             raise ValueError(f'backlash_m={backlash_m} leaves no teeth; allowed (0, the '
@@ -104,12 +99,6 @@ class SunGear(Task):
         self.planet_face_width_m = planet_face_width_m
         self.planet_friction_nm = planet_friction_nm
         self.hub_depth_m = hub_depth_m
-        self.fixture_position = np.asarray(fixture_position, dtype=float)
-        self.approach_gap_m = approach_gap_m
-        self.offset_range_m = offset_range_m
-        self.rotation_range_rad = rotation_range_rad
-        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
-        self.nominal_rotation_rad = float(nominal_rotation_rad)
         self.insertion_depth_m = insertion_depth_m
         self.contact_stiffness_n_m = contact_stiffness_n_m
         self.friction = friction
@@ -219,10 +208,6 @@ class SunGear(Task):
     def home_pose(self):
         """Sun bottom face ``approach_gap_m`` above the hub's centre, rotation meshing."""
         return tool_down_pose([*self.fixture_position[:2], self.top_z + self.approach_gap_m])
-
-    def start_pose(self, rng):
-        """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
-        return perturbed_start_pose(self, rng)
 
     def planet_rotations_rad(self, client):
         """Return how far each planet has turned from its start (rad)."""
