@@ -3,8 +3,9 @@ Benchmark of the valve-body spiral attempt: wall time, real-time factor and step
 
 Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N] [--rounds R]`` (one process,
 one core). Prints the machine, the settings, a sweep of the speed levers (control period,
-solver iterations, time step) to read as ratios on a busy machine, and where the time of a
-default attempt goes (cProfile).
+solver iterations, time step) to read as ratios on a busy machine, the sun-gear attempt
+(reference genes, default settings) in the same rounds, and where the time of a default
+attempt goes (cProfile).
 """
 
 import argparse
