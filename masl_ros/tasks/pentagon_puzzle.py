@@ -7,20 +7,16 @@ import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.box_walls import polygon_hole_boxes, static_boxes
-from masl_ros.tasks.base import register_task, soft_contacts, Task, tool_down_pose
+from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task,
+                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
 
 SIDES = 5
 SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
 HALF_SECTOR_RAD = SECTOR_RAD / 2.0
 
 
-def _rotation_z(angle_rad):
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 @register_task
-class PentagonPuzzle(Task):
+class PentagonPuzzle(OffsetRotatedTask):
     """
     A pentagonal prism into a housing: a round, chamfered lip over a pentagonal pocket.
 
@@ -45,18 +41,12 @@ class PentagonPuzzle(Task):
                  approach_gap_m=0.001, offset_range_m=0.002, rotation_range_rad=0.35,
                  nominal_offset_xy_m=(0.0, 0.0), nominal_rotation_rad=0.0,
                  insertion_depth_m=0.0005, contact_stiffness_n_m=1e4, friction=0.3):
-        positive = {'piece_inradius_m': piece_inradius_m, 'piece_length_m': piece_length_m,
-                    'lip_clearance_m': lip_clearance_m, 'pocket_clearance_m':
-                    pocket_clearance_m, 'lip_depth_m': lip_depth_m,
-                    'pocket_depth_m': pocket_depth_m}
-        for option, value in positive.items():
-            if value <= 0:
-                raise ValueError(f'{option}={value} must be > 0')
-        for option, value in {'offset_range_m': offset_range_m,
-                              'rotation_range_rad': rotation_range_rad,
-                              'lip_chamfer_m': lip_chamfer_m}.items():
-            if value < 0:
-                raise ValueError(f'{option}={value} must be >= 0')
+        check_signs({'piece_inradius_m': piece_inradius_m, 'piece_length_m': piece_length_m,
+                     'lip_clearance_m': lip_clearance_m, 'pocket_clearance_m':
+                     pocket_clearance_m, 'lip_depth_m': lip_depth_m,
+                     'pocket_depth_m': pocket_depth_m}, {'lip_chamfer_m': lip_chamfer_m})
+        self._set_start(fixture_position, approach_gap_m, offset_range_m, rotation_range_rad,
+                        nominal_offset_xy_m, nominal_rotation_rad)
         self.piece_inradius_m = piece_inradius_m
         self.piece_circumradius_m = piece_inradius_m / math.cos(HALF_SECTOR_RAD)
         self.lip_radius_m = self.piece_circumradius_m + lip_clearance_m / 2.0
@@ -72,12 +62,6 @@ class PentagonPuzzle(Task):
         self.lip_depth_m = lip_depth_m
         self.lip_chamfer_m = lip_chamfer_m
         self.pocket_depth_m = pocket_depth_m
-        self.fixture_position = np.asarray(fixture_position, dtype=float)
-        self.approach_gap_m = approach_gap_m
-        self.offset_range_m = offset_range_m
-        self.rotation_range_rad = rotation_range_rad
-        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
-        self.nominal_rotation_rad = float(nominal_rotation_rad)
         self.insertion_depth_m = insertion_depth_m
         self.contact_stiffness_n_m = contact_stiffness_n_m
         self.friction = friction
@@ -114,14 +98,9 @@ class PentagonPuzzle(Task):
         """Only the piece touches the housing."""
         return ['piece']
 
-    def _vertex_angle_rad(self, rotation):
-        """Return the world angle of the piece's vertex 0 (tool +x) for a TCP rotation."""
-        vertex = rotation @ np.array([1.0, 0.0, 0.0])
-        return math.atan2(vertex[1], vertex[0])
-
     def build(self, client, robot):
         """Create the housing (pocket, ledge, chamfered lip, floor) and soft piece contact."""
-        pocket_vertex_rad = self._vertex_angle_rad(self.home_pose()[:3, :3])
+        pocket_vertex_rad = tool_x_angle_rad(self.home_pose()[:3, :3])
         wall_m = 0.008
         lip_sides = 16
         boxes = polygon_hole_boxes(SIDES, self.pocket_inradius_m,
@@ -149,23 +128,12 @@ class PentagonPuzzle(Task):
         """Piece end face ``approach_gap_m`` above the lip's centre, rotation matching."""
         return tool_down_pose([*self.fixture_position[:2], self.top_z + self.approach_gap_m])
 
-    def start_pose(self, rng):
-        """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
-        pose = self.home_pose()
-        offset = self.nominal_offset_xy_m + rng.uniform(-self.offset_range_m,
-                                                        self.offset_range_m, size=2)
-        rotation_rad = self.nominal_rotation_rad + rng.uniform(-self.rotation_range_rad,
-                                                               self.rotation_range_rad)
-        pose[:2, 3] += offset
-        pose[:3, :3] = _rotation_z(rotation_rad) @ pose[:3, :3]
-        return pose
-
     def rotation_error_rad(self, robot):
         """Return the piece's rotation from the pocket's, wrapped to +-36 degrees."""
         _, quaternion = robot.tcp_pose()
         rotation = np.array(pybullet.getMatrixFromQuaternion(quaternion)).reshape(3, 3)
-        error = (self._vertex_angle_rad(rotation)
-                 - self._vertex_angle_rad(self.home_pose()[:3, :3]))
+        error = (tool_x_angle_rad(rotation)
+                 - tool_x_angle_rad(self.home_pose()[:3, :3]))
         return (error + HALF_SECTOR_RAD) % SECTOR_RAD - HALF_SECTOR_RAD
 
     def is_assembled(self, client, robot):
