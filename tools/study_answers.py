@@ -66,7 +66,19 @@ STUDIES = {
     'puzzle_2param_1100': {'params': 'params/pentagon_puzzle_2param.yaml',
                            'n_generations': 15, 'ga': {'n_clans': 2},
                            'verify': VerifySettings(repeats=20), 'hidden': (10,)},
+    # Issue 12: the paper's full puzzle (Fig. 5-6, Table I) and sun gear (Fig. 11-12, Table
+    # III), 1 clan x 11 x 3 repeats x 12 generations = 396 GA attempts, verification after
+    # generations 3, 7, 11 (<= 3 candidates x 20); the model's quality after every generation.
+    'puzzle_full': {'params': 'params/pentagon_puzzle_full.yaml', 'n_generations': 12,
+                    'verify': VerifySettings(repeats=20, every=4), 'hidden': (10,),
+                    'quality_per_generation': True},
+    'sun_gear': {'params': 'params/sun_gear.yaml', 'n_generations': 12,
+                 'verify': VerifySettings(repeats=20, every=4), 'hidden': (10,),
+                 'quality_per_generation': True},
 }
+QUALITY_FIELDS = ('fitness', 'horizontal_score', 'frequency_score', 'quality', 'fit_error',
+                  'natural_variance', 'potential_improvement', 'smoothness_error',
+                  'n_sequences')
 # The arms: GA options on top of the study file; assistance; the score's weights.
 ARMS = {
     'paper': {},
@@ -160,20 +172,31 @@ def run_one(job):
         elif assist == 'quality_gated':
             strategy = QualityGated(model.predict_scores, lambda: model.quality().quality)
             predict = model.predict_scores
+        quality_curve = []
+
+        def on_generation(summary):   # the model's Q after each generation (a resume: new ones)
+            quality_curve.append({'generation': summary.generation, **_quality_of(model)})
+
         outcome = run(store, run_id, config,
                       lambda attempt: cell.run_attempt(attempt.genes, attempt.seed),
                       strategy=strategy, task=params.get('task', 'valve_body'),
-                      verify=spec['verify'], predict_scores=predict)
+                      verify=spec['verify'], predict_scores=predict,
+                      on_generation=on_generation if spec.get('quality_per_generation')
+                      else None)
         record = run_record(store, run_id, outcome, config, assist, study, arm, seed)
-        quality = model.quality()   # of the model fitted on the whole run (all arms)
-        record['final_quality'] = {name: getattr(quality, name) for name in (
-            'fitness', 'horizontal_score', 'frequency_score', 'quality', 'fit_error',
-            'natural_variance', 'potential_improvement', 'smoothness_error', 'n_sequences')}
+        record['final_quality'] = _quality_of(model)   # fitted on the whole run (all arms)
+        if quality_curve:
+            record['quality_curve'] = quality_curve
     cell.close()
     record['wall_s'] = time.monotonic() - started
     with open(path, 'w') as f:
         json.dump(record, f, indent=1)
     return path
+
+
+def _quality_of(model):
+    quality = model.quality()
+    return {name: getattr(quality, name) for name in QUALITY_FIELDS}
 
 
 def run_record(store, run_id, outcome, config, assist, study, arm, seed):
