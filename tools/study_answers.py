@@ -330,6 +330,100 @@ def report(work, study, out, n_seeds, arms, n_jobs=2):
     return summary
 
 
+def generation_table(work, study, out, arms):
+    """
+    Tabulate the studies' generations: per arm, means over seeds.
+
+    Per generation: the GA's best clan time, the children's mean time and success (from the
+    stores; failure = t_max), and the model's F, H, Phi, Q.
+
+    Also the paper's Table I claim, per assisted generation: the share of assisted children
+    whose mean time is at or below the unassisted children's mean of that generation.
+    """
+    rows = {}
+    records = [json.load(open(os.path.join(work, n))) for n in sorted(os.listdir(work))
+               if n.startswith(f'{study}_') and n.endswith('.json') and 'held_out' not in n]
+    for arm, rs in _runs_by_arm([r for r in records if r.get('study') == study], arms):
+        for r in rs:
+            t_max = GAConfig.from_dict(r['config']).scoring.t_max_s
+            with TrialStore(os.path.join(work, f"{r['run_id']}.db")) as store:
+                children = {}
+                for a in store.attempts(r['run_id']):
+                    if a.attempt.trial.role == 'child':
+                        time_s = a.result.time_s if a.result.succeeded else t_max
+                        children.setdefault(a.attempt.trial.generation, {}).setdefault(
+                            a.attempt.trial_id, []).append((time_s, a.result.succeeded))
+            quality = {q['generation']: q for q in r.get('quality_curve', [])}
+            for g in r['ga_curve']:
+                gen = g['generation']
+                sequences = [np.mean([t for t, _ in v]) for v in children[gen].values()]
+                ok = [s for v in children[gen].values() for _, s in v]
+                rows.setdefault((gen, arm), []).append({
+                    'best_time_s': g['best_clan_time_s'], 'children_sequences_s': sequences,
+                    'children_success': float(np.mean(ok)),
+                    **{k: quality.get(gen, {}).get(k, math.nan) for k in QUALITY_FIELDS}})
+    table = []
+    generations = sorted({gen for gen, _ in rows})
+    for gen in generations:
+        for arm in arms:
+            rs = rows.get((gen, arm))
+            if not rs:
+                continue
+            sequences = [x for r in rs for x in r['children_sequences_s']]
+            table.append({'generation': gen, 'arm': arm, 'seeds': len(rs),
+                          'best_time_s': float(np.mean([r['best_time_s'] for r in rs])),
+                          'children_time_s': float(np.mean(sequences)),
+                          'children_sequences_s': sequences,
+                          'children_success': float(np.mean([r['children_success'] for r in rs])),
+                          **{k: float(np.nanmean([r[k] for r in rs])) for k in QUALITY_FIELDS}})
+    base = {t['generation']: t['children_time_s'] for t in table if t['arm'] == arms[0]}
+    print(f'| generation | arm | GA best clan time (s) | children mean time (s) | children '
+          f'success | F | H | Phi | Q | children at or below {arms[0]} children mean |')
+    print('|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|')
+    for t in table:
+        share = '-' if t['arm'] == arms[0] or t['generation'] not in base else \
+            f"{np.mean(np.array(t['children_sequences_s']) <= base[t['generation']]):.0%}"
+        print(f"| {t['generation']} | {t['arm']} | {t['best_time_s']:.2f} | "
+              f"{t['children_time_s']:.2f} | {t['children_success']:.0%} | "
+              f"{t['fitness']:.2f} | {t['horizontal_score']:.2f} | {t['frequency_score']:.2f} | "
+              f"{t['quality']:.2f} | {share} |")
+    with open(os.path.join(out, f'{study}_generations.json'), 'w') as f:
+        json.dump(table, f, indent=1)
+    plot_generations(study, table, arms, os.path.join(out, f'{study}_generations.png'))
+    return table
+
+
+def plot_generations(study, table, arms, path):
+    """Plot times per generation per arm (left) and the model's quality (right)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for i, arm in enumerate(arms):
+        mine = [t for t in table if t['arm'] == arm]
+        if not mine:
+            continue
+        gens = [t['generation'] for t in mine]
+        left.plot(gens, [t['best_time_s'] for t in mine], color=f'C{i}', marker='o',
+                  label=f'{arm}: GA best clan (self-estimate)')
+        left.plot(gens, [t['children_time_s'] for t in mine], color=f'C{i}', linestyle=':',
+                  label=f'{arm}: children mean')
+        for name, style in (('quality', '-'), ('fitness', '--'), ('frequency_score', ':')):
+            right.plot(gens, [t[name] for t in mine], color=f'C{i}', linestyle=style,
+                       label=f'{arm}: {name}')
+    left.set_xlabel('generation')
+    left.set_ylabel('expected time (s), failure = t_max')
+    left.legend(fontsize=7)
+    right.set_xlabel('generation')
+    right.set_ylabel('model quality (Eqs. 6, 10, 11)')
+    right.set_ylim(0, 1.05)
+    right.legend(fontsize=7)
+    fig.suptitle(f'{study}: per generation, mean over seeds')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def compare(work, task, out, n_seeds, arms, n_jobs=2):
     """Tabulate and plot the held-out answer of every arm at every budget of ``task``."""
     rows = []
@@ -560,6 +654,8 @@ def main(argv=None):
         if len(args.study) != 1:
             parser.error('report takes one --study')
         report(args.work, args.study[0], args.out, args.held_out, args.arms, args.jobs)
+        if STUDIES[args.study[0]].get('quality_per_generation'):
+            generation_table(args.work, args.study[0], args.out, args.arms)
     return 0
 
 
