@@ -1,16 +1,27 @@
 """
-Benchmark GA throughput through the full ROS graph (1 and 2 cells) against the core directly.
+Benchmark GA throughput through the ROS graph with N cells against the machine's limit.
 
-Run: ``.venv/bin/python benchmarks/bench_graph.py`` (after ``make install``). The cells
-are ``controller`` processes; the ``GaDriver`` node runs in this process on an executor
-thread. The direct baseline is ``runner.run`` calling ``Cell.run_attempt`` in this
-process. Both commit every attempt to a SQLite store (synchronous=FULL, the driver's).
-The overhead ratio is graph attempts/s per cell over direct attempts/s.
+Run: ``.venv/bin/python benchmarks/bench_graph.py [--cells 4] [--hogs 0] [--plot PNG]``
+(after ``make install``). In one run, on one fixed reduced valve-body GA:
+
+- **direct**: ``runner.run`` calling ``Cell.run_attempt`` in this process, every attempt
+  committed to a SQLite store (synchronous=FULL, the driver's);
+- **limit, N processes**: the direct run's attempts (genes and seed) dealt round-robin to N
+  processes side by side, each with a ``Cell`` of its own, no ROS and no store: what N cells
+  can do on this machine at best;
+- **graph, N cells**: N ``controller`` processes and the ``GaDriver`` node in this process,
+  so every attempt crosses DDS twice (``GeneSequence`` out, ``TrialResult`` back).
+
+Wall time runs from the start signal (limit) or the driver's construction, cells already
+up (graph), to the last result: the first round is included. ``--hogs K`` keeps K busy
+processes running throughout, a machine under load.
 """
 
+import argparse
+import multiprocessing
 import os
 import platform
-import sqlite3
+import subprocess
 import sys
 import tempfile
 import time
@@ -27,7 +38,7 @@ from masl_ros.sim.cell import Cell
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 
-SIZES = {'n_clans': 2, 'n_children': 5, 'n_repeats': 2, 'n_generations': 4, 'seed': 1}
+SIZES = {'n_clans': 4, 'n_children': 5, 'n_repeats': 2, 'n_generations': 3, 'seed': 1}
 STUDY = valve_body_ga_parameters()
 CONFIG = GAConfig(lo=STUDY['lo'], hi=STUDY['hi'], mutable=STUDY['mutable'],
                   sigma0=STUDY['sigma0'], grandparent=STUDY['grandparent'], **SIZES)
@@ -42,36 +53,58 @@ def machine_facts() -> str:
             f'Python {platform.python_version()}')
 
 
-def steady_rate(path: str) -> float:
-    """Return attempts/s from the first to the last committed result (start-up left out)."""
-    with sqlite3.connect(path) as db:
-        n, first, last = db.execute(
-            'SELECT COUNT(*), MIN(received_at), MAX(received_at) FROM attempts').fetchone()
-    return (n - 1) / (last - first)
-
-
 def bench_direct(directory: str) -> tuple:
-    """Return wall seconds and steady rate of ``runner.run`` on one in-process Cell."""
+    """Return the wall seconds of ``runner.run`` on one in-process Cell and its attempts."""
     cell = Cell(task='valve_body')
+    attempts = []
+
+    def evaluate(attempt):
+        attempts.append((attempt.genes, attempt.seed))
+        return cell.run_attempt(attempt.genes, attempt.seed)
     try:
-        path = os.path.join(directory, 'direct.db')
-        with TrialStore(path) as store:
+        with TrialStore(os.path.join(directory, 'direct.db')) as store:
             start = time.perf_counter()
-            run(store, 'direct', CONFIG, lambda a: cell.run_attempt(a.genes, a.seed),
-                task='valve_body')
-            seconds = time.perf_counter() - start
-        return seconds, steady_rate(path)
+            run(store, 'direct', CONFIG, evaluate, task='valve_body')
+            return time.perf_counter() - start, attempts
     finally:
         cell.close()
+
+
+def _limit_worker(attempts, ready, go, finished) -> None:
+    cell = Cell(task='valve_body')
+    ready.put(True)
+    go.wait()
+    for genes, seed in attempts:
+        cell.run_attempt(genes, seed)
+    finished.put(time.monotonic())
+    cell.close()
+
+
+def bench_limit(attempts: list, n_processes: int) -> float:
+    """Return the wall seconds of ``attempts`` dealt to ``n_processes`` bare Cell processes."""
+    spawn = multiprocessing.get_context('spawn')
+    ready, finished, go = spawn.Queue(), spawn.Queue(), spawn.Event()
+    workers = [spawn.Process(target=_limit_worker,
+                             args=(attempts[i::n_processes], ready, go, finished))
+               for i in range(n_processes)]
+    for worker in workers:
+        worker.start()
+    for _ in workers:
+        ready.get(timeout=120.0)
+    start = time.monotonic()
+    go.set()
+    end = max(finished.get(timeout=600.0) for _ in workers)
+    for worker in workers:
+        worker.join()
+    return end - start
 
 
 def bench_graph(directory: str, domain_id: int, n_cells: int) -> tuple:
     """
     Return the wall seconds of the run through ``n_cells`` controller processes.
 
-    Timed from the driver's construction (cells already up) to its last result; also
-    returns the steady rate and the mean time a cell spent on one attempt
-    (``TrialResult.wall_time_s``).
+    Timed from the driver's construction (cells already up) to the GA's last result; also
+    returns the mean time a cell spent on one attempt (``TrialResult.wall_time_s``).
     """
     names = [f'cell_{i + 1}' for i in range(n_cells)]
     with ProcessGraph(domain_id, log_dir=directory) as processes, \
@@ -86,42 +119,78 @@ def bench_graph(directory: str, domain_id: int, n_cells: int) -> tuple:
             ready = probe.create_publisher(GeneSequence, f'/{name}/gene_sequence', TRIAL_QOS)
             wait_until(lambda: ready.get_subscription_count() > 0, 60.0, f'{name} up')
         run_id = f'graph_{n_cells}'
-        path = os.path.join(directory, f'{run_id}.db')
         start = time.perf_counter()
         driver = graph.add(GaDriver, parameters={
-            'run_id': run_id, 'store_path': path, 'cells': names, **SIZES})
+            'run_id': run_id, 'store_path': os.path.join(directory, f'{run_id}.db'),
+            'cells': names, 'verify_repeats': 0, **SIZES})
         wait_until(lambda: driver.ga.done, 600.0, f'the {n_cells}-cell run')
         seconds = time.perf_counter() - start
         used = driver.driver.dispatcher.cells
         assert len(used) == n_cells, f'driver used cells {used}'
-    return seconds, steady_rate(path), float(np.mean(cell_wall_s))
+    return seconds, float(np.mean(cell_wall_s))
+
+
+def save_scaling_plot(rows: list, path: str, title: str) -> None:
+    """Write attempts/s against cells, graph and limit side by side, to ``path``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    figure = Figure(figsize=(6.4, 4.0), dpi=100)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot()
+    cells = np.array([row[0] for row in rows])
+    for offset, column, label in ((-0.2, 1, 'limit: N bare Cell processes, no ROS'),
+                                  (0.2, 2, 'graph: N controller processes + driver')):
+        axes.bar(cells + offset, [row[column] for row in rows], width=0.4, label=label)
+    axes.set_xticks(cells)
+    axes.set_xlabel('cells (processes)')
+    axes.set_ylabel('attempts / s')
+    axes.set_title(title, fontsize=9)
+    axes.legend(loc='upper left', fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path)
 
 
 def main():
-    """Run direct, 1-cell and 2-cell, then print one table."""
+    """Run direct, then limit and graph for 1..N cells; print one table."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
+    parser.add_argument('--cells', type=int, default=4, help='largest number of cells')
+    parser.add_argument('--hogs', type=int, default=0, help='busy processes kept running')
+    parser.add_argument('--plot', default='', help='write the scaling plot (PNG) here')
+    options = parser.parse_args()
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
-    n = CONFIG.n_attempts
-    print(machine_facts())
-    print(f'valve body, {CONFIG.n_clans} clans x {CONFIG.n_children + 1} x '
-          f'{CONFIG.n_repeats} repeats x {CONFIG.n_generations} generations = {n} attempts, '
-          f'seed {CONFIG.seed}')
-    with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
-        rows = [('direct (runner.run + Cell)', 1, *bench_direct(directory), None)]
-        for n_cells in (1, 2):
-            rows.append((f'graph, {n_cells} controller process(es)', n_cells,
-                         *bench_graph(directory, domain_id, n_cells)))
-    direct_rate = n / rows[0][2]
-    direct_steady = rows[0][3]
-    print(f'{"":<36} {"wall s":>7} {"att/s":>6} {"ratio/cell":>10} {"steady att/s":>12} '
-          f'{"ratio/cell":>10} {"cell s/att":>10}')
-    for label, n_cells, seconds, steady, cell_wall_s in rows:
-        rate = n / seconds
-        busy = '' if cell_wall_s is None else f'{cell_wall_s:.3f}'
-        print(f'{label:<36} {seconds:>7.2f} {rate:>6.2f} {rate / n_cells / direct_rate:>10.2f} '
-              f'{steady:>12.2f} {steady / n_cells / direct_steady:>10.2f} {busy:>10}')
-    print("ratio/cell = graph attempts/s / cells / direct attempts/s (wall: from the driver's "
-          'construction; steady: first to last committed result); cell s/att = mean '
-          'TrialResult.wall_time_s, the time one attempt takes inside the cell')
+    hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
+            for _ in range(options.hogs)]
+    try:
+        facts = machine_facts()
+        print(facts)
+        n = CONFIG.n_attempts
+        print(f'valve body, {CONFIG.n_clans} clans x {CONFIG.n_children + 1} x '
+              f'{CONFIG.n_repeats} repeats x {CONFIG.n_generations} generations = {n} '
+              f'attempts, seed {CONFIG.seed}, {options.hogs} busy processes beside')
+        with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
+            direct_s, attempts = bench_direct(directory)
+            rows = []
+            for n_cells in range(1, options.cells + 1):
+                limit_s = bench_limit(attempts, n_cells)
+                graph_s, cell_s = bench_graph(directory, domain_id, n_cells)
+                rows.append((n_cells, n / limit_s, n / graph_s, cell_s))
+    finally:
+        for hog in hogs:
+            hog.kill()
+            hog.wait()
+    print(f'direct (runner.run + Cell + store): {n / direct_s:.2f} attempts/s; '
+          f'graph with 1 cell / direct: {rows[0][2] * direct_s / n:.2f}')
+    print(f'{"cells":>5} {"limit att/s":>11} {"graph att/s":>11} {"graph/limit":>11} '
+          f'{"limit xN":>8} {"graph xN":>8} {"cell s/att":>10}')
+    for n_cells, limit, graph, cell_s in rows:
+        print(f'{n_cells:>5} {limit:>11.2f} {graph:>11.2f} {graph / limit:>11.2f} '
+              f'{limit / rows[0][1]:>8.2f} {graph / rows[0][2]:>8.2f} {cell_s:>10.3f}')
+    print('limit = the same attempts dealt to N bare Cell processes (no ROS, no store); '
+          "graph wall from the driver's construction; xN = rate over the 1-process rate; "
+          'cell s/att = mean TrialResult.wall_time_s inside a cell')
+    if options.plot:
+        save_scaling_plot(rows, options.plot, f'valve body, {n} attempts; {facts}')
+        print(f'plot: {options.plot}')
 
 
 if __name__ == '__main__':

@@ -6,7 +6,6 @@ import threading
 import time
 
 from geometry_msgs.msg import WrenchStamped
-from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -16,6 +15,7 @@ from masl_interfaces.srv import RunAttempt
 from masl_ros.nodes.convert import genes_of, request_problem, result_msg, task_options
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
+from masl_ros.nodes.spinning import SpinThread
 from masl_ros.sim.cell import AttemptStopped, Cell
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
@@ -69,14 +69,17 @@ class Controller(Node):
         self._wrench = self.create_publisher(WrenchStamped, 'wrench', qos_profile_sensor_data)
         self._joints = self.create_publisher(JointState, 'joint_states', qos_profile_sensor_data)
         self.create_subscription(GeneSequence, 'gene_sequence', self._on_sequence, TRIAL_QOS)
-        # Reentrant: the service waits for the robot thread while topics keep flowing.
-        self.create_service(RunAttempt, 'run_attempt', self._on_run_attempt,
-                            callback_group=ReentrantCallbackGroup())
         self._attempts = queue.Queue(maxsize=self.config['max_queued_attempts'])
         self._stopping = threading.Event()
         self._last_stream_s = float('-inf')
         self._robot = threading.Thread(target=self._robot_loop, name='robot', daemon=True)
         self._robot.start()
+        # The service waits for the robot thread: on a node and executor thread of its own,
+        # so topics and parameters keep flowing (nodes/spinning.py). Hidden (leading '_').
+        self._service_node = Node('_controller_run_attempt', namespace=self.get_namespace(),
+                                  context=self.context, start_parameter_services=False)
+        self._service_node.create_service(RunAttempt, 'run_attempt', self._on_run_attempt)
+        self._service_spin = SpinThread.of(self._service_node)
         self.get_logger().info(
             f'cell {self.cell_id!r} ready for task {self.config["task"]!r}')
 
@@ -189,6 +192,8 @@ class Controller(Node):
         """Stop the robot thread (the attempt under way ends unreported), leave the graph."""
         self._stopping.set()
         self._robot.join(timeout=5.0)
+        self._service_spin.close()
+        self._service_node.destroy_node()
         return super().destroy_node()
 
 

@@ -4,7 +4,7 @@ import os
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
 from masl_ros.nodes.parameters import ParameterError
 
@@ -23,9 +23,8 @@ def run(node_class, args=None) -> int:
     node = None
     try:
         node = node_class()
-        # Two threads: a service callback may wait on work done elsewhere. More threads
-        # made rclpy's topic latency tail worse here (benchmarks/README.md).
-        executor = MultiThreadedExecutor(num_threads=2)
+        # Single-threaded: rclpy's MultiThreadedExecutor delays topics (nodes/spinning.py).
+        executor = SingleThreadedExecutor()
         executor.add_node(node)
         executor.spin()
     except ParameterError as error:

@@ -1,9 +1,9 @@
 """The GA driver (PC side): evolves gene sequences, sends attempts to cells, logs every result."""
 
+import threading
 import time
 
 import numpy as np
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import Float64MultiArray
@@ -147,9 +147,11 @@ class GaDriver(Node):
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
         self.create_timer(p['dispatch_period_s'], self._dispatch)
         self.create_timer(10.0, self._log_progress)
-        # Its own group: a beat must not wait behind a dispatch that waits on the model.
-        self.create_timer(p['lease_timeout_s'] / 3.0, self._beat,
-                          callback_group=MutuallyExclusiveCallbackGroup())
+        # Its own thread: a beat must not wait behind a dispatch that waits on the model.
+        self._stop_beating = threading.Event()
+        self._beater = threading.Thread(target=self._beat_loop, name='lease heartbeat',
+                                        daemon=True)
+        self._beater.start()
         self.get_logger().info(
             f'run {p["run_id"]!r}: {self.driver.n_attempts} attempts planned, '
             f'{self.driver.replayed} resumed, store {self.store.path}, '
@@ -170,6 +172,10 @@ class GaDriver(Node):
             self.store.close()
             raise ParameterError(f'{error}; this driver does not start') from error
         return previous
+
+    def _beat_loop(self) -> None:
+        while not self._stop_beating.wait(self.config['lease_timeout_s'] / 3.0):
+            self._beat()
 
     def _beat(self) -> None:
         if self._lease_lost:
@@ -365,6 +371,9 @@ class GaDriver(Node):
 
     def destroy_node(self):
         """Release the run's lease, close the store (all is committed), leave the graph."""
+        self._stop_beating.set()
+        self._beater.join()
+        self.model.close()
         if not self._lease_lost:
             try:
                 self.store.release_lease(self.config['run_id'], self.holder)

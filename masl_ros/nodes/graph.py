@@ -6,7 +6,6 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from typing import Callable, Dict, List, Optional
 
@@ -18,6 +17,7 @@ from rclpy.node import Node
 import yaml
 
 from masl_ros.nodes.parameters import as_parameters
+from masl_ros.nodes.spinning import SpinThread
 
 
 def local_ros_environment(domain_id: int, base: Optional[dict] = None) -> Dict[str, str]:
@@ -58,27 +58,35 @@ def wait_until(condition: Callable[[], bool], timeout_s: float, what: str) -> No
 
 
 class InProcessGraph:
-    """Nodes sharing one private rclpy context and one executor spinning in a thread."""
+    """
+    Nodes sharing one private rclpy context, each spun on a thread of its own.
 
-    def __init__(self, domain_id: int, num_threads: int = 4, args: Optional[list] = None):
+    By default every node gets a SingleThreadedExecutor of its own, as in the executables
+    (nodes/spinning.py); ``num_threads`` spins them all in one MultiThreadedExecutor of
+    that many threads instead (for comparing executors, benchmarks/bench_ros_latency.py).
+    """
+
+    def __init__(self, domain_id: int, num_threads: Optional[int] = None,
+                 args: Optional[list] = None):
         os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
         self.context = Context()
         rclpy.init(args=args, context=self.context, domain_id=domain_id)
-        self.executor = MultiThreadedExecutor(num_threads=num_threads, context=self.context)
         self._nodes: List[Node] = []
-        self._thread = threading.Thread(target=self._spin, name='graph-executor', daemon=True)
-        self._thread.start()
-
-    def _spin(self) -> None:
-        with contextlib.suppress(rclpy.executors.ExternalShutdownException):
-            self.executor.spin()
+        self._spinners: List[SpinThread] = []
+        if num_threads is not None:
+            self._spinners.append(SpinThread(MultiThreadedExecutor(
+                num_threads=num_threads, context=self.context), 'graph'))
+        self._shared = num_threads is not None
 
     def add(self, node_class, namespace: str = '', parameters: Optional[dict] = None, **kwargs):
         """Build ``node_class`` in this graph and start spinning it."""
         node = node_class(context=self.context, namespace=namespace,
                           parameter_overrides=as_parameters(parameters or {}), **kwargs)
         self._nodes.append(node)
-        self.executor.add_node(node)
+        if self._shared:
+            self._spinners[0].executor.add_node(node)
+        else:
+            self._spinners.append(SpinThread.of(node))
         return node
 
     def plain_node(self, name: str) -> Node:
@@ -87,12 +95,11 @@ class InProcessGraph:
 
     def close(self) -> None:
         """Stop spinning, destroy every node, shut the context down."""
-        self.executor.shutdown(timeout_sec=5.0)
+        for spinner in reversed(self._spinners):
+            spinner.close()
         for node in reversed(self._nodes):
-            self.executor.remove_node(node)
             node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-        self._thread.join(timeout=10.0)
 
     def __enter__(self):
         return self

@@ -1,11 +1,10 @@
 """The GA driver's side of the model node: its predict and quality services as plain calls."""
 
-import threading
 import time
 from typing import Callable
 
 import numpy as np
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from masl_interfaces.srv import GetQuality, Predict
@@ -15,8 +14,9 @@ class ModelClient:
     """
     Call the model node from inside a GA callback and wait for the answer.
 
-    Its clients have a callback group of their own, so the answer is handled while the
-    calling callback waits (the node must spin in a multi-threaded executor). Every
+    Its clients live on a hidden node of their own, spun by an executor of its own in the
+    calling thread until the answer is in, so the caller's node needs only the single
+    thread its executor has (nodes/spinning.py). Every
     request names the run and the attempts committed so far: the model answers from a
     fit on exactly those, which makes assisted runs reproducible. Failures raise; the
     child-selection strategies then fall back to unassisted children and say why.
@@ -24,11 +24,12 @@ class ModelClient:
 
     def __init__(self, node: Node, model_node: str, timeout_s: float, run_id: str,
                  committed: Callable[[], int]):
-        group = ReentrantCallbackGroup()
-        self._predict = node.create_client(Predict, model_node + '/predict',
-                                           callback_group=group)
-        self._quality = node.create_client(GetQuality, model_node + '/get_quality',
-                                           callback_group=group)
+        self.node = Node(f'_{node.get_name()}_model_client', namespace=node.get_namespace(),
+                         context=node.context, start_parameter_services=False)
+        self._executor = SingleThreadedExecutor(context=node.context)
+        self._executor.add_node(self.node)
+        self._predict = self.node.create_client(Predict, model_node + '/predict')
+        self._quality = self.node.create_client(GetQuality, model_node + '/get_quality')
         self.timeout_s = timeout_s
         self.run_id = run_id
         self.committed = committed
@@ -57,13 +58,17 @@ class ModelClient:
     def _call(self, client, request):
         if not client.service_is_ready():
             raise RuntimeError(f'{client.srv_name} is not on the graph')
-        answered = threading.Event()
         future = client.call_async(request)
-        future.add_done_callback(lambda _: answered.set())
-        if not answered.wait(self.timeout_s):
+        self._executor.spin_until_future_complete(future, timeout_sec=self.timeout_s)
+        if not future.done():
             client.remove_pending_request(future)
             raise TimeoutError(f'{client.srv_name} did not answer within {self.timeout_s} s')
         response = future.result()
         if not response.success:
             raise RuntimeError(response.message)
         return response
+
+    def close(self) -> None:
+        """Leave the graph: stop the client executor and destroy the client node."""
+        self._executor.shutdown()
+        self.node.destroy_node()

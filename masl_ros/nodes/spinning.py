@@ -1,0 +1,40 @@
+"""
+Single-threaded executors, one per node, each on a thread of its own.
+
+rclpy's MultiThreadedExecutor delays topic delivery by tens to hundreds of ms on an idle
+2-core machine (benchmarks/README.md, "ROS latency"); a SingleThreadedExecutor delivers in
+about 1 ms. So every node of the project spins in a SingleThreadedExecutor, and a
+callback that must wait for work done elsewhere (the controller's RunAttempt service)
+lives on a node of its own with an executor thread of its own.
+"""
+
+import contextlib
+import threading
+
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+
+
+class SpinThread:
+    """Spin ``executor`` on a daemon thread until closed."""
+
+    def __init__(self, executor: Executor, name: str):
+        self.executor = executor
+        self._thread = threading.Thread(target=self._spin, name=f'spin {name}', daemon=True)
+        self._thread.start()
+
+    @classmethod
+    def of(cls, node: Node) -> 'SpinThread':
+        """Spin ``node`` alone in a SingleThreadedExecutor of its own."""
+        executor = SingleThreadedExecutor(context=node.context)
+        executor.add_node(node)
+        return cls(executor, node.get_name())
+
+    def _spin(self) -> None:
+        with contextlib.suppress(ExternalShutdownException):
+            self.executor.spin()
+
+    def close(self, timeout_s: float = 5.0) -> None:
+        """Stop spinning once the callback under way has returned; the nodes stay their owners'."""
+        self.executor.shutdown(timeout_sec=timeout_s)
+        self._thread.join(timeout=timeout_s)
