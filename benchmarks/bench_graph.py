@@ -1,8 +1,8 @@
 """
 Benchmark GA throughput through the ROS graph with N cells against the machine's limit.
 
-Run: ``.venv/bin/python benchmarks/bench_graph.py [--cells 4] [--hogs 0] [--plot PNG]``
-(after ``make install``). In one run, on one fixed reduced valve-body GA:
+Run: ``.venv/bin/python benchmarks/bench_graph.py [--cells 4] [--rounds 2] [--hogs 0]
+[--plot PNG]`` (after ``make install``). In one run, on one fixed reduced valve-body GA:
 
 - **direct**: ``runner.run`` calling ``Cell.run_attempt`` in this process, every attempt
   committed to a SQLite store (synchronous=FULL, the driver's);
@@ -13,8 +13,10 @@ Run: ``.venv/bin/python benchmarks/bench_graph.py [--cells 4] [--hogs 0] [--plot
   so every attempt crosses DDS twice (``GeneSequence`` out, ``TrialResult`` back).
 
 Wall time runs from the start signal (limit) or the driver's construction, cells already
-up (graph), to the last result: the first round is included. ``--hogs K`` keeps K busy
-processes running throughout, a machine under load.
+up (graph), to the last result: the first round is included. Every variant runs
+``--rounds`` times, interleaved (a busy spell of the shared machine hits all alike); the
+table shows each one's fastest round. ``--hogs K`` keeps K busy processes running
+throughout, a machine under load.
 """
 
 import argparse
@@ -38,7 +40,7 @@ from masl_ros.sim.cell import Cell
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 
-SIZES = {'n_clans': 4, 'n_children': 5, 'n_repeats': 2, 'n_generations': 3, 'seed': 1}
+SIZES = {'n_clans': 4, 'n_children': 5, 'n_repeats': 2, 'n_generations': 2, 'seed': 1}
 STUDY = valve_body_ga_parameters()
 CONFIG = GAConfig(lo=STUDY['lo'], hi=STUDY['hi'], mutable=STUDY['mutable'],
                   sigma0=STUDY['sigma0'], grandparent=STUDY['grandparent'], **SIZES)
@@ -99,7 +101,7 @@ def bench_limit(attempts: list, n_processes: int) -> float:
     return end - start
 
 
-def bench_graph(directory: str, domain_id: int, n_cells: int) -> tuple:
+def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tuple:
     """
     Return the wall seconds of the run through ``n_cells`` controller processes.
 
@@ -118,7 +120,7 @@ def bench_graph(directory: str, domain_id: int, n_cells: int) -> tuple:
         for name in names:
             ready = probe.create_publisher(GeneSequence, f'/{name}/gene_sequence', TRIAL_QOS)
             wait_until(lambda: ready.get_subscription_count() > 0, 60.0, f'{name} up')
-        run_id = f'graph_{n_cells}'
+        run_id = f'graph_{n_cells}_{label}'
         start = time.perf_counter()
         driver = graph.add(GaDriver, parameters={
             'run_id': run_id, 'store_path': os.path.join(directory, f'{run_id}.db'),
@@ -154,6 +156,7 @@ def main():
     """Run direct, then limit and graph for 1..N cells; print one table."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
     parser.add_argument('--cells', type=int, default=4, help='largest number of cells')
+    parser.add_argument('--rounds', type=int, default=2, help='runs of every variant')
     parser.add_argument('--hogs', type=int, default=0, help='busy processes kept running')
     parser.add_argument('--plot', default='', help='write the scaling plot (PNG) here')
     options = parser.parse_args()
@@ -166,14 +169,23 @@ def main():
         n = CONFIG.n_attempts
         print(f'valve body, {CONFIG.n_clans} clans x {CONFIG.n_children + 1} x '
               f'{CONFIG.n_repeats} repeats x {CONFIG.n_generations} generations = {n} '
-              f'attempts, seed {CONFIG.seed}, {options.hogs} busy processes beside')
+              f'attempts, seed {CONFIG.seed}, {options.hogs} busy processes beside, best of '
+              f'{options.rounds} rounds')
         with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
             direct_s, attempts = bench_direct(directory)
-            rows = []
-            for n_cells in range(1, options.cells + 1):
-                limit_s = bench_limit(attempts, n_cells)
-                graph_s, cell_s = bench_graph(directory, domain_id, n_cells)
-                rows.append((n_cells, n / limit_s, n / graph_s, cell_s))
+            limit_s, graph_s, cell_s = {}, {}, {}
+            for round_index in range(options.rounds):
+                if round_index:
+                    direct_s = min(direct_s, bench_direct(directory)[0])
+                for n_cells in range(1, options.cells + 1):
+                    limit_s[n_cells] = min(limit_s.get(n_cells, np.inf),
+                                           bench_limit(attempts, n_cells))
+                    seconds, cell_wall_s = bench_graph(directory, domain_id, n_cells,
+                                                       f'r{round_index}')
+                    if seconds < graph_s.get(n_cells, np.inf):
+                        graph_s[n_cells], cell_s[n_cells] = seconds, cell_wall_s
+            rows = [(n_cells, n / limit_s[n_cells], n / graph_s[n_cells], cell_s[n_cells])
+                    for n_cells in sorted(limit_s)]
     finally:
         for hog in hogs:
             hog.kill()
@@ -189,7 +201,8 @@ def main():
           "graph wall from the driver's construction; xN = rate over the 1-process rate; "
           'cell s/att = mean TrialResult.wall_time_s inside a cell')
     if options.plot:
-        save_scaling_plot(rows, options.plot, f'valve body, {n} attempts; {facts}')
+        save_scaling_plot(rows, options.plot, f'valve body GA, {n} attempts, best of '
+                          f'{options.rounds} rounds\n{facts.split(", Python")[0]}')
         print(f'plot: {options.plot}')
 
 

@@ -7,7 +7,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Sequence
 
 from ament_index_python.packages import get_package_prefix
 import rclpy
@@ -124,14 +124,17 @@ class ProcessGraph:
         return os.path.join(get_package_prefix('masl_ros'), 'lib', 'masl_ros', name)
 
     def start(self, name: str, executable: str, namespace: str = '',
-              params_file: Optional[str] = None, parameters: Optional[dict] = None):
+              params_file: Optional[str] = None, parameters: Optional[dict] = None,
+              env: Optional[dict] = None, wrapper: Sequence[str] = ()):
         """
         Start ``executable`` as process ``name``; ``parameters`` override ``params_file``.
 
         The overrides go in a parameter file of their own, after ``params_file`` and keyed
         by the node's name: rcl lets a node-specific section of a file beat a later ``-p``.
+        ``env`` adds to the graph's environment; ``wrapper`` goes before the command (e.g.
+        ``nsenter`` into another network namespace).
         """
-        command = [self.executable(executable), '--ros-args']
+        command = [*wrapper, self.executable(executable), '--ros-args']
         if namespace:
             command += ['-r', '__ns:=/' + namespace.lstrip('/')]
         if params_file:
@@ -142,7 +145,7 @@ class ProcessGraph:
         if self.log_dir:
             output = self._logs[name] = open(self.log_path(name), 'wb')
         self.processes[name] = subprocess.Popen(
-            command, env=self.env, stdout=output, stderr=subprocess.STDOUT)
+            command, env={**self.env, **(env or {})}, stdout=output, stderr=subprocess.STDOUT)
         return self.processes[name]
 
     def _overrides_file(self, name: str, node_name: str, parameters: dict) -> str:
