@@ -55,7 +55,7 @@ def machine_facts() -> str:
             f'Python {platform.python_version()}')
 
 
-def bench_direct(directory: str) -> tuple:
+def bench_direct(directory: str, label: str) -> tuple:
     """Return the wall seconds of ``runner.run`` on one in-process Cell and its attempts."""
     cell = Cell(task='valve_body')
     attempts = []
@@ -64,7 +64,7 @@ def bench_direct(directory: str) -> tuple:
         attempts.append((attempt.genes, attempt.seed))
         return cell.run_attempt(attempt.genes, attempt.seed)
     try:
-        with TrialStore(os.path.join(directory, 'direct.db')) as store:
+        with TrialStore(os.path.join(directory, f'direct_{label}.db')) as store:
             start = time.perf_counter()
             run(store, 'direct', CONFIG, evaluate, task='valve_body')
             return time.perf_counter() - start, attempts
@@ -172,11 +172,11 @@ def main():
               f'attempts, seed {CONFIG.seed}, {options.hogs} busy processes beside, best of '
               f'{options.rounds} rounds')
         with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
-            direct_s, attempts = bench_direct(directory)
+            direct_s, attempts = bench_direct(directory, 'r0')
             limit_s, graph_s, cell_s = {}, {}, {}
             for round_index in range(options.rounds):
                 if round_index:
-                    direct_s = min(direct_s, bench_direct(directory)[0])
+                    direct_s = min(direct_s, bench_direct(directory, f'r{round_index}')[0])
                 for n_cells in range(1, options.cells + 1):
                     limit_s[n_cells] = min(limit_s.get(n_cells, np.inf),
                                            bench_limit(attempts, n_cells))

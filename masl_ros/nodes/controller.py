@@ -15,7 +15,7 @@ from masl_interfaces.srv import RunAttempt
 from masl_ros.nodes.convert import genes_of, request_problem, result_msg, task_options
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
-from masl_ros.nodes.spinning import SpinThread
+from masl_ros.nodes.spinning import SideNode
 from masl_ros.sim.cell import AttemptStopped, Cell
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
@@ -75,11 +75,9 @@ class Controller(Node):
         self._robot = threading.Thread(target=self._robot_loop, name='robot', daemon=True)
         self._robot.start()
         # The service waits for the robot thread: on a node and executor thread of its own,
-        # so topics and parameters keep flowing (nodes/spinning.py). Hidden (leading '_').
-        self._service_node = Node('_controller_run_attempt', namespace=self.get_namespace(),
-                                  context=self.context, start_parameter_services=False)
-        self._service_node.create_service(RunAttempt, 'run_attempt', self._on_run_attempt)
-        self._service_spin = SpinThread.of(self._service_node)
+        # so topics and parameters keep flowing (nodes/spinning.py).
+        self._side = SideNode(self, 'services')
+        self._side.node.create_service(RunAttempt, 'run_attempt', self._on_run_attempt)
         self.get_logger().info(
             f'cell {self.cell_id!r} ready for task {self.config["task"]!r}')
 
@@ -192,8 +190,7 @@ class Controller(Node):
         """Stop the robot thread (the attempt under way ends unreported), leave the graph."""
         self._stopping.set()
         self._robot.join(timeout=5.0)
-        self._service_spin.close()
-        self._service_node.destroy_node()
+        self._side.close()
         return super().destroy_node()
 
 

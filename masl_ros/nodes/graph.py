@@ -1,4 +1,4 @@
-"""A launch-free node graph: nodes in this process on an executor thread, or as OS processes."""
+"""A launch-free node graph: nodes in this process, each on an executor thread, or OS processes."""
 
 import contextlib
 import os

@@ -4,7 +4,6 @@ import threading
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
 from masl_interfaces.msg import TrialResult
@@ -17,6 +16,7 @@ from masl_ros.nodes.convert import attempt_of, quality_response
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
+from masl_ros.nodes.spinning import SideNode
 from masl_ros.quality import SurfaceTooLarge
 from masl_ros.scoring import Scoring
 from masl_ros.store import StoreError, TrialStore
@@ -80,11 +80,12 @@ class Model(Node):
             except StoreError as error:
                 raise store_path_error(error) from error
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
-        # Own groups: a prediction must not wait behind a burst of results.
-        services = MutuallyExclusiveCallbackGroup()
-        self.create_service(Predict, '~/predict', self._on_predict, callback_group=services)
-        self.create_service(GetQuality, '~/get_quality', self._on_quality,
-                            callback_group=MutuallyExclusiveCallbackGroup())
+        # A request may wait for results still to come on the topic: the services are on a
+        # node and executor thread of their own (nodes/spinning.py), named as this node's.
+        self._side = SideNode(self, 'services')
+        name = self.get_fully_qualified_name()
+        self._side.node.create_service(Predict, name + '/predict', self._on_predict)
+        self._side.node.create_service(GetQuality, name + '/get_quality', self._on_quality)
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_timer(p['diagnostics_period_s'], self._publish_diagnostics)
         self._trainer = threading.Thread(target=self._train_loop, name='trainer', daemon=True)
@@ -251,6 +252,7 @@ class Model(Node):
         """
         self._stopping.set()
         self._trainer.join(timeout=0.5)
+        self._side.close()
         return super().destroy_node()
 
 

@@ -8,6 +8,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from masl_interfaces.srv import GetQuality, Predict
+from masl_ros.nodes.spinning import hidden_node
 
 
 class ModelClient:
@@ -24,8 +25,7 @@ class ModelClient:
 
     def __init__(self, node: Node, model_node: str, timeout_s: float, run_id: str,
                  committed: Callable[[], int]):
-        self.node = Node(f'_{node.get_name()}_model_client', namespace=node.get_namespace(),
-                         context=node.context, start_parameter_services=False)
+        self.node = hidden_node(node, 'model_client')
         self._executor = SingleThreadedExecutor(context=node.context)
         self._executor.add_node(self.node)
         self._predict = self.node.create_client(Predict, model_node + '/predict')

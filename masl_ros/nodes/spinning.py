@@ -4,8 +4,9 @@ Single-threaded executors, one per node, each on a thread of its own.
 rclpy's MultiThreadedExecutor delays topic delivery by tens to hundreds of ms on an idle
 2-core machine (benchmarks/README.md, "ROS latency"); a SingleThreadedExecutor delivers in
 about 1 ms. So every node of the project spins in a SingleThreadedExecutor, and a
-callback that must wait for work done elsewhere (the controller's RunAttempt service)
-lives on a node of its own with an executor thread of its own.
+callback that must wait for work done elsewhere (the controller's RunAttempt waits for the
+robot thread, the model's services may wait for results still on the topic) lives on a
+hidden node beside it, spun on a thread of its own (SideNode).
 """
 
 import contextlib
@@ -38,3 +39,22 @@ class SpinThread:
         """Stop spinning once the callback under way has returned; the nodes stay their owners'."""
         self.executor.shutdown(timeout_sec=timeout_s)
         self._thread.join(timeout=timeout_s)
+
+
+def hidden_node(owner: Node, purpose: str) -> Node:
+    """Return a node beside ``owner`` (its namespace, context), hidden: its name starts '_'."""
+    return Node(f'_{owner.get_name()}_{purpose}', namespace=owner.get_namespace(),
+                context=owner.context, start_parameter_services=False)
+
+
+class SideNode:
+    """A hidden node beside ``owner`` spun on a thread of its own: for callbacks that wait."""
+
+    def __init__(self, owner: Node, purpose: str):
+        self.node = hidden_node(owner, purpose)
+        self._spin = SpinThread.of(self.node)
+
+    def close(self) -> None:
+        """Stop spinning and destroy the node."""
+        self._spin.close()
+        self.node.destroy_node()
