@@ -27,6 +27,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from typing import NamedTuple
 
 import numpy as np
 
@@ -55,8 +56,25 @@ def machine_facts() -> str:
             f'Python {platform.python_version()}')
 
 
+class Timing(NamedTuple):
+    """Wall seconds of a variant and the CPU seconds all its processes spent meanwhile."""
+
+    wall_s: float
+    cpu_s: float
+
+
+FOREVER = Timing(np.inf, np.inf)
+
+
+def cpu_s(pid: int) -> float:
+    """Return the CPU seconds (user + system) process ``pid`` has used so far (/proc)."""
+    with open(f'/proc/{pid}/stat') as stream:
+        fields = stream.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
 def bench_direct(directory: str, label: str) -> tuple:
-    """Return the wall seconds of ``runner.run`` on one in-process Cell and its attempts."""
+    """Return the Timing of ``runner.run`` on one in-process Cell and the attempts it ran."""
     cell = Cell(task='valve_body')
     attempts = []
 
@@ -65,9 +83,10 @@ def bench_direct(directory: str, label: str) -> tuple:
         return cell.run_attempt(attempt.genes, attempt.seed)
     try:
         with TrialStore(os.path.join(directory, f'direct_{label}.db')) as store:
-            start = time.perf_counter()
+            start, start_cpu_s = time.perf_counter(), time.process_time()
             run(store, 'direct', CONFIG, evaluate, task='valve_body')
-            return time.perf_counter() - start, attempts
+            return Timing(time.perf_counter() - start,
+                          time.process_time() - start_cpu_s), attempts
     finally:
         cell.close()
 
@@ -76,14 +95,15 @@ def _limit_worker(attempts, ready, go, finished) -> None:
     cell = Cell(task='valve_body')
     ready.put(True)
     go.wait()
+    start_cpu_s = time.process_time()
     for genes, seed in attempts:
         cell.run_attempt(genes, seed)
-    finished.put(time.monotonic())
+    finished.put((time.monotonic(), time.process_time() - start_cpu_s))
     cell.close()
 
 
-def bench_limit(attempts: list, n_processes: int) -> float:
-    """Return the wall seconds of ``attempts`` dealt to ``n_processes`` bare Cell processes."""
+def bench_limit(attempts: list, n_processes: int) -> Timing:
+    """Return the Timing of ``attempts`` dealt to ``n_processes`` bare Cell processes."""
     spawn = multiprocessing.get_context('spawn')
     ready, finished, go = spawn.Queue(), spawn.Queue(), spawn.Event()
     workers = [spawn.Process(target=_limit_worker,
@@ -95,18 +115,19 @@ def bench_limit(attempts: list, n_processes: int) -> float:
         ready.get(timeout=120.0)
     start = time.monotonic()
     go.set()
-    end = max(finished.get(timeout=600.0) for _ in workers)
+    ends, cpus_s = zip(*(finished.get(timeout=600.0) for _ in workers))
     for worker in workers:
         worker.join()
-    return end - start
+    return Timing(max(ends) - start, sum(cpus_s))
 
 
 def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tuple:
     """
-    Return the wall seconds of the run through ``n_cells`` controller processes.
+    Return the Timing of the run through ``n_cells`` controller processes.
 
-    Timed from the driver's construction (cells already up) to the GA's last result; also
-    returns the mean time a cell spent on one attempt (``TrialResult.wall_time_s``).
+    Timed from the driver's construction (cells already up) to the GA's last result, CPU
+    of the cells and of this process (the driver); also returns the mean time a cell spent
+    on one attempt (``TrialResult.wall_time_s``).
     """
     names = [f'cell_{i + 1}' for i in range(n_cells)]
     with ProcessGraph(domain_id, log_dir=directory) as processes, \
@@ -121,15 +142,17 @@ def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tup
             ready = probe.create_publisher(GeneSequence, f'/{name}/gene_sequence', TRIAL_QOS)
             wait_until(lambda: ready.get_subscription_count() > 0, 60.0, f'{name} up')
         run_id = f'graph_{n_cells}_{label}'
-        start = time.perf_counter()
+        pids = [processes.processes[name].pid for name in names]
+        start, start_cpu_s = time.perf_counter(), time.process_time() + sum(map(cpu_s, pids))
         driver = graph.add(GaDriver, parameters={
             'run_id': run_id, 'store_path': os.path.join(directory, f'{run_id}.db'),
             'cells': names, 'verify_repeats': 0, **SIZES})
         wait_until(lambda: driver.ga.done, 600.0, f'the {n_cells}-cell run')
-        seconds = time.perf_counter() - start
+        timing = Timing(time.perf_counter() - start,
+                        time.process_time() + sum(map(cpu_s, pids)) - start_cpu_s)
         used = driver.driver.dispatcher.cells
         assert len(used) == n_cells, f'driver used cells {used}'
-    return seconds, float(np.mean(cell_wall_s))
+    return timing, float(np.mean(cell_wall_s))
 
 
 def save_scaling_plot(rows: list, path: str, title: str) -> None:
@@ -172,33 +195,40 @@ def main():
               f'attempts, seed {CONFIG.seed}, {options.hogs} busy processes beside, best of '
               f'{options.rounds} rounds')
         with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
-            direct_s, attempts = bench_direct(directory, 'r0')
-            limit_s, graph_s, cell_s = {}, {}, {}
+            direct, attempts = bench_direct(directory, 'r0')
+            limit, graph, cell_s = {}, {}, {}
             for round_index in range(options.rounds):
                 if round_index:
-                    direct_s = min(direct_s, bench_direct(directory, f'r{round_index}')[0])
+                    direct = min(direct, bench_direct(directory, f'r{round_index}')[0])
                 for n_cells in range(1, options.cells + 1):
-                    limit_s[n_cells] = min(limit_s.get(n_cells, np.inf),
-                                           bench_limit(attempts, n_cells))
-                    seconds, cell_wall_s = bench_graph(directory, domain_id, n_cells,
-                                                       f'r{round_index}')
-                    if seconds < graph_s.get(n_cells, np.inf):
-                        graph_s[n_cells], cell_s[n_cells] = seconds, cell_wall_s
-            rows = [(n_cells, n / limit_s[n_cells], n / graph_s[n_cells], cell_s[n_cells])
-                    for n_cells in sorted(limit_s)]
+                    limit[n_cells] = min(limit.get(n_cells, FOREVER),
+                                         bench_limit(attempts, n_cells))
+                    timing, cell_wall_s = bench_graph(directory, domain_id, n_cells,
+                                                      f'r{round_index}')
+                    if timing < graph.get(n_cells, FOREVER):
+                        graph[n_cells], cell_s[n_cells] = timing, cell_wall_s
     finally:
         for hog in hogs:
             hog.kill()
             hog.wait()
-    print(f'direct (runner.run + Cell + store): {n / direct_s:.2f} attempts/s; '
-          f'graph with 1 cell / direct: {rows[0][2] * direct_s / n:.2f}')
+    print(f'direct (runner.run + Cell + store): {n / direct.wall_s:.2f} attempts/s, '
+          f'{1e3 * direct.cpu_s / n:.1f} CPU ms/attempt; graph with 1 cell / direct: '
+          f'{direct.wall_s / graph[1].wall_s:.2f}')
     print(f'{"cells":>5} {"limit att/s":>11} {"graph att/s":>11} {"graph/limit":>11} '
-          f'{"limit xN":>8} {"graph xN":>8} {"cell s/att":>10}')
-    for n_cells, limit, graph, cell_s in rows:
-        print(f'{n_cells:>5} {limit:>11.2f} {graph:>11.2f} {graph / limit:>11.2f} '
-              f'{limit / rows[0][1]:>8.2f} {graph / rows[0][2]:>8.2f} {cell_s:>10.3f}')
+          f'{"limit xN":>8} {"graph xN":>8} {"limit CPU ms/att":>16} {"graph CPU ms/att":>16} '
+          f'{"cell s/att":>10}')
+    rows = []
+    for n_cells in sorted(limit):
+        rows.append((n_cells, n / limit[n_cells].wall_s, n / graph[n_cells].wall_s))
+        print(f'{n_cells:>5} {rows[-1][1]:>11.2f} {rows[-1][2]:>11.2f} '
+              f'{limit[n_cells].wall_s / graph[n_cells].wall_s:>11.2f} '
+              f'{limit[1].wall_s / limit[n_cells].wall_s:>8.2f} '
+              f'{graph[1].wall_s / graph[n_cells].wall_s:>8.2f} '
+              f'{1e3 * limit[n_cells].cpu_s / n:>16.1f} {1e3 * graph[n_cells].cpu_s / n:>16.1f} '
+              f'{cell_s[n_cells]:>10.3f}')
     print('limit = the same attempts dealt to N bare Cell processes (no ROS, no store); '
           "graph wall from the driver's construction; xN = rate over the 1-process rate; "
+          'CPU = all processes of the variant (graph: cells + this one, the driver); '
           'cell s/att = mean TrialResult.wall_time_s inside a cell')
     if options.plot:
         save_scaling_plot(rows, options.plot, f'valve body GA, {n} attempts, best of '

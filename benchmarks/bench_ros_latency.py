@@ -243,19 +243,23 @@ def main(argv=None):
                         help='candidates per trained Predict request (default 1000)')
     parser.add_argument('--no-trained', dest='trained', action='store_false',
                         help='skip training the model and the trained Predict')
-    parser.add_argument('--threads', type=int, default=6,
-                        help='executor threads of the graph in this process (default 6, the '
-                        'InProcessGraph default; the node executables use 4)')
+    parser.add_argument('--threads', type=int, default=0,
+                        help='0 (default): every node of the graph in this process spins in a '
+                        'SingleThreadedExecutor of its own, as in the node executables; N: '
+                        'all in one MultiThreadedExecutor of N threads')
     parser.add_argument('--seed', type=int, default=0, help='seed of the synthetic genes')
     args = parser.parse_args(argv)
-    for name in ('calls', 'candidates', 'threads'):
+    for name in ('calls', 'candidates'):
         if getattr(args, name) < 1:
             parser.error(f'--{name} must be at least 1, got {getattr(args, name)}')
+    if args.threads < 0:
+        parser.error(f'--threads must be 0 or more, got {args.threads}')
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     modes = tuple(GRAPHS) if args.mode == 'both' else (args.mode,)
     print(f'machine: {machine_facts()}')
     print(f'{args.calls} sequential calls per round trip (after {WARMUP_CALLS} warm-up calls), '
-          f'{args.threads} executor threads in this process')
+          + (f'{args.threads} executor threads in this process' if args.threads else
+             'a single-threaded executor per node'))
     header = f'{"round trip":<32} {"mode":<11}' + ''.join(
         f' {column + " ms":>10}' for column in ('median', 'p99', 'mean', 'max'))
     print(header)
@@ -273,7 +277,7 @@ def run_modes(domain_id: int, modes, args) -> None:
     for mode in modes:
         for node_class, executable, namespace, parameters, round_trips in SUBJECTS:
             rng = np.random.default_rng(args.seed)
-            with GRAPHS[mode](domain_id, args.threads, node_class, executable, namespace,
+            with GRAPHS[mode](domain_id, args.threads or None, node_class, executable, namespace,
                               parameters) as client_node:
                 for label, latencies in round_trips(
                         client_node, calls=args.calls, candidates=args.candidates,
