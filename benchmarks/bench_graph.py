@@ -57,10 +57,11 @@ def machine_facts() -> str:
 
 
 class Timing(NamedTuple):
-    """Wall seconds of a variant and the CPU seconds all its processes spent meanwhile."""
+    """Wall seconds of a variant, CPU seconds of all its processes and of its driver side."""
 
     wall_s: float
     cpu_s: float
+    driver_cpu_s: float = 0.0
 
 
 FOREVER = Timing(np.inf, np.inf)
@@ -143,13 +144,15 @@ def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tup
             wait_until(lambda: ready.get_subscription_count() > 0, 60.0, f'{name} up')
         run_id = f'graph_{n_cells}_{label}'
         pids = [processes.processes[name].pid for name in names]
-        start, start_cpu_s = time.perf_counter(), time.process_time() + sum(map(cpu_s, pids))
+        start, driver_cpu_s = time.perf_counter(), time.process_time()
+        cells_cpu_s = sum(map(cpu_s, pids))
         driver = graph.add(GaDriver, parameters={
             'run_id': run_id, 'store_path': os.path.join(directory, f'{run_id}.db'),
             'cells': names, 'verify_repeats': 0, **SIZES})
         wait_until(lambda: driver.ga.done, 600.0, f'the {n_cells}-cell run')
-        timing = Timing(time.perf_counter() - start,
-                        time.process_time() + sum(map(cpu_s, pids)) - start_cpu_s)
+        wall_s, driver_cpu_s = time.perf_counter() - start, time.process_time() - driver_cpu_s
+        timing = Timing(wall_s, sum(map(cpu_s, pids)) - cells_cpu_s + driver_cpu_s,
+                        driver_cpu_s)
         used = driver.driver.dispatcher.cells
         assert len(used) == n_cells, f'driver used cells {used}'
     return timing, float(np.mean(cell_wall_s))
@@ -216,7 +219,7 @@ def main():
           f'{direct.wall_s / graph[1].wall_s:.2f}')
     print(f'{"cells":>5} {"limit att/s":>11} {"graph att/s":>11} {"graph/limit":>11} '
           f'{"limit xN":>8} {"graph xN":>8} {"limit CPU ms/att":>16} {"graph CPU ms/att":>16} '
-          f'{"cell s/att":>10}')
+          f'{"of it driver":>12} {"cell s/att":>10}')
     rows = []
     for n_cells in sorted(limit):
         rows.append((n_cells, n / limit[n_cells].wall_s, n / graph[n_cells].wall_s))
@@ -225,10 +228,10 @@ def main():
               f'{limit[1].wall_s / limit[n_cells].wall_s:>8.2f} '
               f'{graph[1].wall_s / graph[n_cells].wall_s:>8.2f} '
               f'{1e3 * limit[n_cells].cpu_s / n:>16.1f} {1e3 * graph[n_cells].cpu_s / n:>16.1f} '
-              f'{cell_s[n_cells]:>10.3f}')
+              f'{1e3 * graph[n_cells].driver_cpu_s / n:>12.1f} {cell_s[n_cells]:>10.3f}')
     print('limit = the same attempts dealt to N bare Cell processes (no ROS, no store); '
           "graph wall from the driver's construction; xN = rate over the 1-process rate; "
-          'CPU = all processes of the variant (graph: cells + this one, the driver); '
+          'CPU = all processes of the variant (graph: cells + this one, the driver side); '
           'cell s/att = mean TrialResult.wall_time_s inside a cell')
     if options.plot:
         save_scaling_plot(rows, options.plot, f'valve body GA, {n} attempts, best of '
