@@ -1,19 +1,33 @@
 """
-Benchmark GA throughput through the full ROS graph (1 and 2 cells) against the core directly.
+Benchmark GA throughput through the ROS graph with N cells against the machine's limit.
 
-Run: ``.venv/bin/python benchmarks/bench_graph.py`` (after ``make install``). The cells
-are ``controller`` processes; the ``GaDriver`` node runs in this process on an executor
-thread. The direct baseline is ``runner.run`` calling ``Cell.run_attempt`` in this
-process. Both commit every attempt to a SQLite store (synchronous=FULL, the driver's).
-The overhead ratio is graph attempts/s per cell over direct attempts/s.
+Run: ``.venv/bin/python benchmarks/bench_graph.py [--cells 4] [--rounds 2] [--hogs 0]
+[--plot PNG]`` (after ``make install``). In one run, on one fixed reduced valve-body GA:
+
+- **direct**: ``runner.run`` calling ``Cell.run_attempt`` in this process, every attempt
+  committed to a SQLite store (synchronous=FULL, the driver's);
+- **limit, N processes**: the direct run's attempts (genes and seed) dealt round-robin to N
+  processes side by side, each with a ``Cell`` of its own, no ROS and no store: what N cells
+  can do on this machine at best;
+- **graph, N cells**: N ``controller`` processes and the ``GaDriver`` node in this process,
+  so every attempt crosses DDS twice (``GeneSequence`` out, ``TrialResult`` back).
+
+Wall time runs from the start signal (limit) or the driver's construction, cells already
+up (graph), to the last result: the first round is included. Every variant runs
+``--rounds`` times, interleaved (a busy spell of the shared machine hits all alike); the
+table shows each one's fastest round. ``--hogs K`` keeps K busy processes running
+throughout, a machine under load.
 """
 
+import argparse
+import multiprocessing
 import os
 import platform
-import sqlite3
+import subprocess
 import sys
 import tempfile
 import time
+from typing import NamedTuple
 
 import numpy as np
 
@@ -27,7 +41,7 @@ from masl_ros.sim.cell import Cell
 from masl_ros.store import TrialStore
 from masl_ros.studies import valve_body_ga_parameters
 
-SIZES = {'n_clans': 2, 'n_children': 5, 'n_repeats': 2, 'n_generations': 4, 'seed': 1}
+SIZES = {'n_clans': 4, 'n_children': 5, 'n_repeats': 2, 'n_generations': 2, 'seed': 1}
 STUDY = valve_body_ga_parameters()
 CONFIG = GAConfig(lo=STUDY['lo'], hi=STUDY['hi'], mutable=STUDY['mutable'],
                   sigma0=STUDY['sigma0'], grandparent=STUDY['grandparent'], **SIZES)
@@ -42,36 +56,79 @@ def machine_facts() -> str:
             f'Python {platform.python_version()}')
 
 
-def steady_rate(path: str) -> float:
-    """Return attempts/s from the first to the last committed result (start-up left out)."""
-    with sqlite3.connect(path) as db:
-        n, first, last = db.execute(
-            'SELECT COUNT(*), MIN(received_at), MAX(received_at) FROM attempts').fetchone()
-    return (n - 1) / (last - first)
+class Timing(NamedTuple):
+    """Wall seconds of a variant, CPU seconds of all its processes and of its driver side."""
+
+    wall_s: float
+    cpu_s: float
+    driver_cpu_s: float = 0.0
 
 
-def bench_direct(directory: str) -> tuple:
-    """Return wall seconds and steady rate of ``runner.run`` on one in-process Cell."""
+FOREVER = Timing(np.inf, np.inf)
+
+
+def cpu_s(pid: int) -> float:
+    """Return the CPU seconds (user + system) process ``pid`` has used so far (/proc)."""
+    with open(f'/proc/{pid}/stat') as stream:
+        fields = stream.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def bench_direct(directory: str, label: str) -> tuple:
+    """Return the Timing of ``runner.run`` on one in-process Cell and the attempts it ran."""
     cell = Cell(task='valve_body')
+    attempts = []
+
+    def evaluate(attempt):
+        attempts.append((attempt.genes, attempt.seed))
+        return cell.run_attempt(attempt.genes, attempt.seed)
     try:
-        path = os.path.join(directory, 'direct.db')
-        with TrialStore(path) as store:
-            start = time.perf_counter()
-            run(store, 'direct', CONFIG, lambda a: cell.run_attempt(a.genes, a.seed),
-                task='valve_body')
-            seconds = time.perf_counter() - start
-        return seconds, steady_rate(path)
+        with TrialStore(os.path.join(directory, f'direct_{label}.db')) as store:
+            start, start_cpu_s = time.perf_counter(), time.process_time()
+            run(store, 'direct', CONFIG, evaluate, task='valve_body')
+            return Timing(time.perf_counter() - start,
+                          time.process_time() - start_cpu_s), attempts
     finally:
         cell.close()
 
 
-def bench_graph(directory: str, domain_id: int, n_cells: int) -> tuple:
-    """
-    Return the wall seconds of the run through ``n_cells`` controller processes.
+def _limit_worker(attempts, ready, go, finished) -> None:
+    cell = Cell(task='valve_body')
+    ready.put(True)
+    go.wait()
+    start_cpu_s = time.process_time()
+    for genes, seed in attempts:
+        cell.run_attempt(genes, seed)
+    finished.put((time.monotonic(), time.process_time() - start_cpu_s))
+    cell.close()
 
-    Timed from the driver's construction (cells already up) to its last result; also
-    returns the steady rate and the mean time a cell spent on one attempt
-    (``TrialResult.wall_time_s``).
+
+def bench_limit(attempts: list, n_processes: int) -> Timing:
+    """Return the Timing of ``attempts`` dealt to ``n_processes`` bare Cell processes."""
+    spawn = multiprocessing.get_context('spawn')
+    ready, finished, go = spawn.Queue(), spawn.Queue(), spawn.Event()
+    workers = [spawn.Process(target=_limit_worker,
+                             args=(attempts[i::n_processes], ready, go, finished))
+               for i in range(n_processes)]
+    for worker in workers:
+        worker.start()
+    for _ in workers:
+        ready.get(timeout=120.0)
+    start = time.monotonic()
+    go.set()
+    ends, cpus_s = zip(*(finished.get(timeout=600.0) for _ in workers))
+    for worker in workers:
+        worker.join()
+    return Timing(max(ends) - start, sum(cpus_s))
+
+
+def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tuple:
+    """
+    Return the Timing of the run through ``n_cells`` controller processes.
+
+    Timed from the driver's construction (cells already up) to the GA's last result, CPU
+    of the cells and of this process (the driver); also returns the mean time a cell spent
+    on one attempt (``TrialResult.wall_time_s``).
     """
     names = [f'cell_{i + 1}' for i in range(n_cells)]
     with ProcessGraph(domain_id, log_dir=directory) as processes, \
@@ -85,43 +142,101 @@ def bench_graph(directory: str, domain_id: int, n_cells: int) -> tuple:
         for name in names:
             ready = probe.create_publisher(GeneSequence, f'/{name}/gene_sequence', TRIAL_QOS)
             wait_until(lambda: ready.get_subscription_count() > 0, 60.0, f'{name} up')
-        run_id = f'graph_{n_cells}'
-        path = os.path.join(directory, f'{run_id}.db')
-        start = time.perf_counter()
+        run_id = f'graph_{n_cells}_{label}'
+        pids = [processes.processes[name].pid for name in names]
+        start, driver_cpu_s = time.perf_counter(), time.process_time()
+        cells_cpu_s = sum(map(cpu_s, pids))
         driver = graph.add(GaDriver, parameters={
-            'run_id': run_id, 'store_path': path, 'cells': names, **SIZES})
+            'run_id': run_id, 'store_path': os.path.join(directory, f'{run_id}.db'),
+            'cells': names, 'verify_repeats': 0, **SIZES})
         wait_until(lambda: driver.ga.done, 600.0, f'the {n_cells}-cell run')
-        seconds = time.perf_counter() - start
+        wall_s, driver_cpu_s = time.perf_counter() - start, time.process_time() - driver_cpu_s
+        timing = Timing(wall_s, sum(map(cpu_s, pids)) - cells_cpu_s + driver_cpu_s,
+                        driver_cpu_s)
         used = driver.driver.dispatcher.cells
         assert len(used) == n_cells, f'driver used cells {used}'
-    return seconds, steady_rate(path), float(np.mean(cell_wall_s))
+    return timing, float(np.mean(cell_wall_s))
+
+
+def save_scaling_plot(rows: list, path: str, title: str) -> None:
+    """Write attempts/s against cells, graph and limit side by side, to ``path``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    figure = Figure(figsize=(6.4, 4.0), dpi=100)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot()
+    cells = np.array([row[0] for row in rows])
+    for offset, column, label in ((-0.2, 1, 'limit: N bare Cell processes, no ROS'),
+                                  (0.2, 2, 'graph: N controller processes + driver')):
+        axes.bar(cells + offset, [row[column] for row in rows], width=0.4, label=label)
+    axes.set_xticks(cells)
+    axes.set_xlabel('cells (processes)')
+    axes.set_ylabel('attempts / s')
+    axes.set_title(title, fontsize=9)
+    axes.legend(loc='upper left', fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path)
 
 
 def main():
-    """Run direct, 1-cell and 2-cell, then print one table."""
+    """Run direct, then limit and graph for 1..N cells; print one table."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
+    parser.add_argument('--cells', type=int, default=4, help='largest number of cells')
+    parser.add_argument('--rounds', type=int, default=2, help='runs of every variant')
+    parser.add_argument('--hogs', type=int, default=0, help='busy processes kept running')
+    parser.add_argument('--plot', default='', help='write the scaling plot (PNG) here')
+    options = parser.parse_args()
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
-    n = CONFIG.n_attempts
-    print(machine_facts())
-    print(f'valve body, {CONFIG.n_clans} clans x {CONFIG.n_children + 1} x '
-          f'{CONFIG.n_repeats} repeats x {CONFIG.n_generations} generations = {n} attempts, '
-          f'seed {CONFIG.seed}')
-    with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
-        rows = [('direct (runner.run + Cell)', 1, *bench_direct(directory), None)]
-        for n_cells in (1, 2):
-            rows.append((f'graph, {n_cells} controller process(es)', n_cells,
-                         *bench_graph(directory, domain_id, n_cells)))
-    direct_rate = n / rows[0][2]
-    direct_steady = rows[0][3]
-    print(f'{"":<36} {"wall s":>7} {"att/s":>6} {"ratio/cell":>10} {"steady att/s":>12} '
-          f'{"ratio/cell":>10} {"cell s/att":>10}')
-    for label, n_cells, seconds, steady, cell_wall_s in rows:
-        rate = n / seconds
-        busy = '' if cell_wall_s is None else f'{cell_wall_s:.3f}'
-        print(f'{label:<36} {seconds:>7.2f} {rate:>6.2f} {rate / n_cells / direct_rate:>10.2f} '
-              f'{steady:>12.2f} {steady / n_cells / direct_steady:>10.2f} {busy:>10}')
-    print("ratio/cell = graph attempts/s / cells / direct attempts/s (wall: from the driver's "
-          'construction; steady: first to last committed result); cell s/att = mean '
-          'TrialResult.wall_time_s, the time one attempt takes inside the cell')
+    hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
+            for _ in range(options.hogs)]
+    try:
+        facts = machine_facts()
+        print(facts)
+        n = CONFIG.n_attempts
+        print(f'valve body, {CONFIG.n_clans} clans x {CONFIG.n_children + 1} x '
+              f'{CONFIG.n_repeats} repeats x {CONFIG.n_generations} generations = {n} '
+              f'attempts, seed {CONFIG.seed}, {options.hogs} busy processes beside, best of '
+              f'{options.rounds} rounds')
+        with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
+            direct, attempts = bench_direct(directory, 'r0')
+            limit, graph, cell_s = {}, {}, {}
+            for round_index in range(options.rounds):
+                if round_index:
+                    direct = min(direct, bench_direct(directory, f'r{round_index}')[0])
+                for n_cells in range(1, options.cells + 1):
+                    limit[n_cells] = min(limit.get(n_cells, FOREVER),
+                                         bench_limit(attempts, n_cells))
+                    timing, cell_wall_s = bench_graph(directory, domain_id, n_cells,
+                                                      f'r{round_index}')
+                    if timing < graph.get(n_cells, FOREVER):
+                        graph[n_cells], cell_s[n_cells] = timing, cell_wall_s
+    finally:
+        for hog in hogs:
+            hog.kill()
+            hog.wait()
+    print(f'direct (runner.run + Cell + store): {n / direct.wall_s:.2f} attempts/s, '
+          f'{1e3 * direct.cpu_s / n:.1f} CPU ms/attempt; graph with 1 cell / direct: '
+          f'{direct.wall_s / graph[1].wall_s:.2f}')
+    print(f'{"cells":>5} {"limit att/s":>11} {"graph att/s":>11} {"graph/limit":>11} '
+          f'{"limit xN":>8} {"graph xN":>8} {"limit CPU ms/att":>16} {"graph CPU ms/att":>16} '
+          f'{"of it driver":>12} {"cell s/att":>10}')
+    rows = []
+    for n_cells in sorted(limit):
+        rows.append((n_cells, n / limit[n_cells].wall_s, n / graph[n_cells].wall_s))
+        print(f'{n_cells:>5} {rows[-1][1]:>11.2f} {rows[-1][2]:>11.2f} '
+              f'{limit[n_cells].wall_s / graph[n_cells].wall_s:>11.2f} '
+              f'{limit[1].wall_s / limit[n_cells].wall_s:>8.2f} '
+              f'{graph[1].wall_s / graph[n_cells].wall_s:>8.2f} '
+              f'{1e3 * limit[n_cells].cpu_s / n:>16.1f} {1e3 * graph[n_cells].cpu_s / n:>16.1f} '
+              f'{1e3 * graph[n_cells].driver_cpu_s / n:>12.1f} {cell_s[n_cells]:>10.3f}')
+    print('limit = the same attempts dealt to N bare Cell processes (no ROS, no store); '
+          "graph wall from the driver's construction; xN = rate over the 1-process rate; "
+          'CPU = all processes of the variant (graph: cells + this one, the driver side); '
+          'cell s/att = mean TrialResult.wall_time_s inside a cell')
+    if options.plot:
+        save_scaling_plot(rows, options.plot, f'valve body GA, {n} attempts, best of '
+                          f'{options.rounds} rounds\n{facts.split(", Python")[0]}')
+        print(f'plot: {options.plot}')
 
 
 if __name__ == '__main__':

@@ -1,4 +1,4 @@
-"""A launch-free node graph: nodes in this process on an executor thread, or as OS processes."""
+"""A launch-free node graph: nodes in this process, each on an executor thread, or OS processes."""
 
 import contextlib
 import os
@@ -6,9 +6,8 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Sequence
 
 from ament_index_python.packages import get_package_prefix
 import rclpy
@@ -18,6 +17,7 @@ from rclpy.node import Node
 import yaml
 
 from masl_ros.nodes.parameters import as_parameters
+from masl_ros.nodes.spinning import SpinThread
 
 
 def local_ros_environment(domain_id: int, base: Optional[dict] = None) -> Dict[str, str]:
@@ -58,27 +58,35 @@ def wait_until(condition: Callable[[], bool], timeout_s: float, what: str) -> No
 
 
 class InProcessGraph:
-    """Nodes sharing one private rclpy context and one executor spinning in a thread."""
+    """
+    Nodes sharing one private rclpy context, each spun on a thread of its own.
 
-    def __init__(self, domain_id: int, num_threads: int = 4, args: Optional[list] = None):
+    By default every node gets a SingleThreadedExecutor of its own, as in the executables
+    (nodes/spinning.py); ``num_threads`` spins them all in one MultiThreadedExecutor of
+    that many threads instead (for comparing executors, benchmarks/bench_ros_latency.py).
+    """
+
+    def __init__(self, domain_id: int, num_threads: Optional[int] = None,
+                 args: Optional[list] = None):
         os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
         self.context = Context()
         rclpy.init(args=args, context=self.context, domain_id=domain_id)
-        self.executor = MultiThreadedExecutor(num_threads=num_threads, context=self.context)
         self._nodes: List[Node] = []
-        self._thread = threading.Thread(target=self._spin, name='graph-executor', daemon=True)
-        self._thread.start()
-
-    def _spin(self) -> None:
-        with contextlib.suppress(rclpy.executors.ExternalShutdownException):
-            self.executor.spin()
+        self._spinners: List[SpinThread] = []
+        if num_threads is not None:
+            self._spinners.append(SpinThread(MultiThreadedExecutor(
+                num_threads=num_threads, context=self.context), 'graph'))
+        self._shared = num_threads is not None
 
     def add(self, node_class, namespace: str = '', parameters: Optional[dict] = None, **kwargs):
         """Build ``node_class`` in this graph and start spinning it."""
         node = node_class(context=self.context, namespace=namespace,
                           parameter_overrides=as_parameters(parameters or {}), **kwargs)
         self._nodes.append(node)
-        self.executor.add_node(node)
+        if self._shared:
+            self._spinners[0].executor.add_node(node)
+        else:
+            self._spinners.append(SpinThread.of(node))
         return node
 
     def plain_node(self, name: str) -> Node:
@@ -87,12 +95,11 @@ class InProcessGraph:
 
     def close(self) -> None:
         """Stop spinning, destroy every node, shut the context down."""
-        self.executor.shutdown(timeout_sec=5.0)
+        for spinner in reversed(self._spinners):
+            spinner.close()
         for node in reversed(self._nodes):
-            self.executor.remove_node(node)
             node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-        self._thread.join(timeout=10.0)
 
     def __enter__(self):
         return self
@@ -117,14 +124,17 @@ class ProcessGraph:
         return os.path.join(get_package_prefix('masl_ros'), 'lib', 'masl_ros', name)
 
     def start(self, name: str, executable: str, namespace: str = '',
-              params_file: Optional[str] = None, parameters: Optional[dict] = None):
+              params_file: Optional[str] = None, parameters: Optional[dict] = None,
+              env: Optional[dict] = None, wrapper: Sequence[str] = ()):
         """
         Start ``executable`` as process ``name``; ``parameters`` override ``params_file``.
 
         The overrides go in a parameter file of their own, after ``params_file`` and keyed
         by the node's name: rcl lets a node-specific section of a file beat a later ``-p``.
+        ``env`` adds to the graph's environment; ``wrapper`` goes before the command (e.g.
+        ``nsenter`` into another network namespace).
         """
-        command = [self.executable(executable), '--ros-args']
+        command = [*wrapper, self.executable(executable), '--ros-args']
         if namespace:
             command += ['-r', '__ns:=/' + namespace.lstrip('/')]
         if params_file:
@@ -135,7 +145,7 @@ class ProcessGraph:
         if self.log_dir:
             output = self._logs[name] = open(self.log_path(name), 'wb')
         self.processes[name] = subprocess.Popen(
-            command, env=self.env, stdout=output, stderr=subprocess.STDOUT)
+            command, env={**self.env, **(env or {})}, stdout=output, stderr=subprocess.STDOUT)
         return self.processes[name]
 
     def _overrides_file(self, name: str, node_name: str, parameters: dict) -> str:
