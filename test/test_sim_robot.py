@@ -7,7 +7,9 @@ import numpy as np
 import pybullet
 import pytest
 
-from masl_ros.sim.robot import merged_urdf, Robot
+from masl_ros.sim.kinematics import SerialChain
+from masl_ros.sim.robot import ARM_URDF, merged_urdf, Robot
+from masl_ros.sim.wrist_ik import SphericalWristIK
 from masl_ros.tasks import get_task
 
 
@@ -64,7 +66,7 @@ def test_every_link_has_an_explicit_inertial_and_the_arm_weighs_98_kg():
     assert math.isclose(masses['ft_sensor'], 0.26)
 
 
-def test_numpy_chain_agrees_with_pybullet_and_inverts(robot):
+def test_numpy_chain_agrees_with_pybullet(robot):
     rng = np.random.default_rng(3)
     for _ in range(5):
         q = rng.uniform(-1.0, 1.0, 6)
@@ -74,5 +76,37 @@ def test_numpy_chain_agrees_with_pybullet_and_inverts(robot):
         np.testing.assert_allclose(pose[:3, 3], position, atol=1e-6)
         np.testing.assert_allclose(pose[:3, :3].ravel(),
                                    pybullet.getMatrixFromQuaternion(quaternion), atol=1e-6)
-        solved = robot.chain.inverse(pose, q + 0.05, iterations=10)
-        np.testing.assert_allclose(robot.chain.forward(solved), pose, atol=1e-8)
+
+
+def test_inverse_kinematics_is_exact_and_returns_the_solution_nearest_the_seed(robot):
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        q = rng.uniform(0.9 * robot.lower_rad, 0.9 * robot.upper_rad)
+        pose = robot.chain.forward(q)
+        solved = robot.inverse_kinematics(pose, q + rng.uniform(-1e-3, 1e-3, 6))
+        np.testing.assert_allclose(robot.chain.forward(solved), pose, atol=1e-12)
+        if abs(q[4]) > 0.05 and abs(q[2] + math.pi / 2) > 0.05:   # away from singularities
+            np.testing.assert_allclose(solved, q, atol=1e-9)
+
+
+def test_inverse_kinematics_keeps_the_seeds_elbow_wrist_and_whole_turns(robot):
+    q = np.array([0.3, 0.4, -0.2, 0.5, 0.9, -0.4])
+    pose = robot.chain.forward(q)
+    turned = q + [0.0, 0.0, 0.0, 2 * math.pi, 0.0, -2 * math.pi]
+    np.testing.assert_allclose(robot.inverse_kinematics(pose, turned), turned, atol=1e-9)
+    flipped_wrist = np.array([q[0], q[1], q[2], q[3] + math.pi, -q[4], q[5] + math.pi])
+    np.testing.assert_allclose(robot.chain.forward(flipped_wrist), pose, atol=1e-12)
+    np.testing.assert_allclose(robot.inverse_kinematics(pose, flipped_wrist), flipped_wrist,
+                               atol=1e-9)
+    other_elbow = robot.inverse_kinematics(pose, q + [0, -0.6, -2.0, 0, 0, 0])
+    np.testing.assert_allclose(robot.chain.forward(other_elbow), pose, atol=1e-12)
+    assert other_elbow[2] < -math.pi / 2 < q[2]   # the stretched arm separates the elbows
+
+
+def test_closed_form_ik_refuses_an_arm_without_a_spherical_wrist():
+    arm = ElementTree.parse(ARM_URDF).getroot()
+    next(joint for joint in arm.iter('joint') if joint.get('name') == 'joint_5').find(
+        'origin').set('xyz', '0.01 0 0')
+    chain = SerialChain(ElementTree.tostring(arm, encoding='unicode'), 'base_link', 'link_6')
+    with pytest.raises(ValueError, match='spherical wrist'):
+        SphericalWristIK(chain)

@@ -68,8 +68,8 @@ class Cell:
         self.robot.contact_links(self.task.contact_links())
         self.sensor = FtSensor(client, self.robot.body, self.robot.sensor_joint)
         self.task.build(client, self.robot)
-        self.home_joints_rad = self.robot.chain.inverse(self.task.home_pose(),
-                                                        SEED_JOINTS_RAD, iterations=30)
+        self.home_joints_rad = self.robot.inverse_kinematics(self.task.home_pose(),
+                                                             SEED_JOINTS_RAD)
         self.robot.set_joints(self.home_joints_rad)
         self._initial_state = pybullet.saveState(physicsClientId=client)
 
@@ -87,8 +87,7 @@ class Cell:
         on the tool weight alone; a task that starts the part in contact is refused.
         """
         pybullet.restoreState(self._initial_state, physicsClientId=self.client)
-        start = self.robot.chain.inverse(self.task.start_pose(rng), self.home_joints_rad,
-                                         iterations=10)
+        start = self.robot.inverse_kinematics(self.task.start_pose(rng), self.home_joints_rad)
         self.robot.set_joints(start)
         self._joints_rad = start
         self._target = self.robot.chain.forward(start)

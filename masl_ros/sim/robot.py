@@ -8,6 +8,7 @@ import numpy as np
 import pybullet
 
 from masl_ros.sim.kinematics import SerialChain
+from masl_ros.sim.wrist_ik import SphericalWristIK
 
 
 def _urdf_dir():
@@ -60,6 +61,7 @@ class Robot:
         self.client = client
         urdf_text = merged_urdf(tool_file, substitutions)
         self.chain = SerialChain(urdf_text, 'base_link', 'tcp')
+        self._ik = SphericalWristIK(self.chain)
         with tempfile.NamedTemporaryFile('w', suffix='.urdf', delete=False) as handle:
             handle.write(urdf_text)
         try:
@@ -111,8 +113,8 @@ class Robot:
         self.command(positions_rad)
 
     def inverse_kinematics(self, target, q_seed):
-        """Return joint positions (rad) putting the TCP at ``target`` (4x4, world)."""
-        return self.chain.inverse(target, q_seed)
+        """Return the joint positions (rad) nearest ``q_seed`` putting the TCP at ``target``."""
+        return self._ik.inverse(target, q_seed)
 
     def command(self, positions_rad):
         """Send joint position targets to the servo, within torque and data-sheet speed."""
