@@ -14,6 +14,8 @@ import math
 import numpy as np
 import pybullet
 
+from masl_ros.sim.fixtures import static_body
+
 
 @dataclass(frozen=True)
 class Box:
@@ -112,7 +114,6 @@ def _static_compound(client, position, boxes, rgba):
         [pybullet.GEOM_BOX] * len(boxes), halfExtents=half_extents,
         visualFramePositions=positions, visualFrameOrientations=orientations,
         physicsClientId=client)   # its rgbaColors argument crashes pybullet 3.2.7
-    body = pybullet.createMultiBody(0.0, shape, visual, basePosition=position,
-                                    physicsClientId=client)
+    body = static_body(client, position, shape, visual)
     pybullet.changeVisualShape(body, -1, rgbaColor=rgba, physicsClientId=client)
     return body

@@ -52,7 +52,7 @@ def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, h
         for angle_0, angle_1 in zip(edges[:-1], edges[1:]):
             vertices = [(x + centre[0], y + centre[1], z) for x, y, z in _square_hole_sector(
                 hole_radius_m, cell_half_m, chamfer_m, height_m, angle_0, angle_1)]
-            bodies.append(_static_body(
+            bodies.append(static_body(
                 client, position,
                 pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices,
                                               physicsClientId=client),
@@ -63,7 +63,7 @@ def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, h
     half_extents = [np.ptp(centres[:, 0]) / 2 + cell_half_m,
                     np.ptp(centres[:, 1]) / 2 + cell_half_m, 0.005]
     floor_centre = [centres[:, 0].mean(), centres[:, 1].mean(), -0.005]
-    bodies.append(_static_body(
+    bodies.append(static_body(
         client, position,
         pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half_extents,
                                       collisionFramePosition=floor_centre,
@@ -78,13 +78,19 @@ def holed_plate(client, position, hole_centres_xy, hole_radius_m, cell_half_m, h
                                        rgbaColor=(0.35, 0.3, 0.25, 1.0), physicsClientId=client)
     stand_centre = [position[0] + floor_centre[0], position[1] + floor_centre[1],
                     stand_half[2]]
-    bodies.append(pybullet.createMultiBody(0.0, -1, stand, basePosition=stand_centre,
-                                           physicsClientId=client))
+    bodies.append(static_body(client, stand_centre, -1, stand))
     return bodies
 
 
-def _static_body(client, position, shape, visual):
+def static_body(client, position, shape, visual, orientation=(0.0, 0.0, 0.0, 1.0)):
+    """
+    Return a new static body of collision ``shape`` and ``visual`` (ids, -1 for none).
+
+    Maximal coordinates: a static rigid body, which Bullet leaves asleep, instead of a
+    fixed-base multibody with no joints, which it updates every step.
+    """
     return pybullet.createMultiBody(0.0, shape, visual, basePosition=position,
+                                    baseOrientation=orientation, useMaximalCoordinates=True,
                                     physicsClientId=client)
 
 

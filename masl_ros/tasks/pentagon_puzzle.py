@@ -7,6 +7,7 @@ import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.box_walls import polygon_hole_boxes, static_boxes
+from masl_ros.sim.fixtures import static_body
 from masl_ros.tasks.base import register_task, soft_contacts, Task, tool_down_pose
 
 SIDES = 5
@@ -139,9 +140,8 @@ class PentagonPuzzle(Task):
         floor_visual = pybullet.createVisualShape(
             pybullet.GEOM_BOX, halfExtents=[floor_half_m, floor_half_m, 0.005],
             rgbaColor=(0.12, 0.12, 0.14, 1.0), physicsClientId=client)
-        self.bodies = housing + [pybullet.createMultiBody(
-            0.0, floor, floor_visual, basePosition=self.fixture_position - [0, 0, 0.005],
-            physicsClientId=client)]
+        self.bodies = housing + [static_body(client, self.fixture_position - [0, 0, 0.005],
+                                             floor, floor_visual)]
         soft_contacts(client, robot, 'piece', self.bodies, self.contact_stiffness_n_m,
                       self.friction)
 
