@@ -110,3 +110,14 @@ def test_closed_form_ik_refuses_an_arm_without_a_spherical_wrist():
     chain = SerialChain(ElementTree.tostring(arm, encoding='unicode'), 'base_link', 'link_6')
     with pytest.raises(ValueError, match='spherical wrist'):
         SphericalWristIK(chain)
+
+
+def test_the_servo_holds_every_joint_to_its_data_sheet_speed(robot):
+    robot.set_joints(np.zeros(6))
+    robot.command(np.full(6, 0.8))   # far targets: the servo would go faster unlimited
+    fastest_rad_s = np.zeros(6)
+    for _ in range(60):
+        pybullet.stepSimulation(physicsClientId=robot.client)
+        fastest_rad_s = np.maximum(fastest_rad_s, np.abs(robot.joint_state()[1]))
+    assert np.all(fastest_rad_s <= robot.max_speed_rad_s * 1.001)
+    assert np.all(fastest_rad_s >= robot.max_speed_rad_s * 0.5)   # and the limit was reached

@@ -1,6 +1,7 @@
 """The simulated IRC5 cell: runs gene sequences as force-controlled primitives on a task."""
 
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 import pybullet
@@ -185,9 +186,10 @@ class Cell:
             self._time_s += dt_s
 
     def _supervise(self, wrench, params):
-        force_n = float(np.linalg.norm(wrench[:3]))
-        torque_nm = float(np.linalg.norm(wrench[3:]))
-        self._forces_n.append(float(wrench[2]))
+        fx, fy, fz, mx, my, mz = wrench.tolist()
+        force_n = math.sqrt(fx * fx + fy * fy + fz * fz)
+        torque_nm = math.sqrt(mx * mx + my * my + mz * mz)
+        self._forces_n.append(fz)
         if force_n > params['force_limit_n']:
             raise _StageEnd(Outcome.FORCE_LIMIT, f'force {force_n:.3f} N exceeds the limit '
                                                  f'{params["force_limit_n"]:g} N')
@@ -203,11 +205,11 @@ class Cell:
         target[:3, :3] = start[:3, :3] @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         joints = self.robot.inverse_kinematics(target, self._joints_rad)
         robot = self.robot
-        outside = np.flatnonzero((joints < robot.lower_rad) | (joints > robot.upper_rad))
-        if outside.size:
+        outside = robot.outside_limits(joints)
+        if outside:
             # The IRC5 stops the program on a joint out of range (position supervision);
             # none of the paper's failures (time, force, pattern) fits, so it is ERROR.
-            k = int(outside[0])
+            k = outside[0]
             raise _StageEnd(Outcome.ERROR, f'joint limit: {robot.joint_names[k]} target '
                                            f'{joints[k]:.3f} rad is outside its limits '
                                            f'[{robot.lower_rad[k]:.3f}, '

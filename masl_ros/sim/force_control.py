@@ -68,17 +68,18 @@ class Admittance:
         axial force loop by a feed at that speed (the press's approach). Returns the offset.
         """
         settings = self.settings
-        axial = ((force_ref_n - wrench_tool[2]) / settings.damping_axial_n_s_m
+        fx, fy, fz, _, _, mz = (float(value) for value in wrench_tool)
+        x_m, y_m, z_m, rz_rad = self.offset.tolist()
+        axial = ((force_ref_n - fz) / settings.damping_axial_n_s_m
                  if axial_speed_m_s is None else axial_speed_m_s)
-        velocity = np.array([
-            -(wrench_tool[0] + settings.stiffness_lateral_n_m * self.offset[0])
-            / settings.damping_lateral_n_s_m,
-            -(wrench_tool[1] + settings.stiffness_lateral_n_m * self.offset[1])
-            / settings.damping_lateral_n_s_m,
-            axial])
-        velocity = np.clip(velocity, -settings.max_speed_m_s, settings.max_speed_m_s)
-        spin = -wrench_tool[5] / settings.damping_rotational_nm_s_rad
-        self.offset += np.append(velocity, spin) * dt_s
+        velocity = (-(fx + settings.stiffness_lateral_n_m * x_m) / settings.damping_lateral_n_s_m,
+                    -(fy + settings.stiffness_lateral_n_m * y_m) / settings.damping_lateral_n_s_m,
+                    axial)
+        limit = settings.max_speed_m_s
+        vx, vy, vz = (min(max(v, -limit), limit) for v in velocity)
+        spin = -mz / settings.damping_rotational_nm_s_rad
+        self.offset = np.array([x_m + vx * dt_s, y_m + vy * dt_s, z_m + vz * dt_s,
+                                rz_rad + spin * dt_s])
         return self.offset
 
 

@@ -77,6 +77,9 @@ class Robot:
         self.upper_rad = np.array([joints[name][9] for name in ARM_JOINTS])
         self.max_speed_rad_s = np.array([joints[name][11] for name in ARM_JOINTS])
         self.max_effort_nm = np.array([joints[name][10] for name in ARM_JOINTS])
+        self._efforts_nm = [float(effort) for effort in self.max_effort_nm]
+        self._limits_rad = list(zip(self.lower_rad.tolist(), self.upper_rad.tolist()))
+        self._limit_speeds()
         self.sensor_joint = joints[SENSOR_JOINT][0]
         self.tcp_link = self.link_index['tcp']
         for link in range(-1, pybullet.getNumJoints(self.body, physicsClientId=client)):
@@ -116,10 +119,22 @@ class Robot:
         """Return the joint positions (rad) nearest ``q_seed`` putting the TCP at ``target``."""
         return self._ik.inverse(target, q_seed)
 
+    def outside_limits(self, positions_rad):
+        """Return the indices of the joints whose ``positions_rad`` are beyond their limits."""
+        return [k for k, (q, (lower, upper)) in enumerate(zip(positions_rad, self._limits_rad))
+                if q < lower or q > upper]
+
     def command(self, positions_rad):
         """Send joint position targets to the servo, within torque and data-sheet speed."""
-        for index, q, speed, effort in zip(self.joint_indices, positions_rad,
-                                           self.max_speed_rad_s, self.max_effort_nm):
+        pybullet.setJointMotorControlArray(
+            self.body, self.joint_indices, pybullet.POSITION_CONTROL,
+            targetPositions=[float(q) for q in positions_rad], forces=self._efforts_nm,
+            physicsClientId=self.client)
+
+    def _limit_speeds(self):
+        """Set each servo's speed limit once: pybullet keeps it (the array call cannot set it)."""
+        for index, speed, effort in zip(self.joint_indices, self.max_speed_rad_s,
+                                        self.max_effort_nm):
             pybullet.setJointMotorControl2(
-                self.body, index, pybullet.POSITION_CONTROL, targetPosition=float(q),
+                self.body, index, pybullet.POSITION_CONTROL, targetPosition=0.0,
                 force=float(effort), maxVelocity=float(speed), physicsClientId=self.client)
