@@ -58,12 +58,12 @@ class SphericalWristIK:
 
     def inverse(self, target, q_seed):
         """Return the joint positions (rad) nearest ``q_seed`` whose tip pose is ``target``."""
-        pose = target.tolist()
-        seed = [float(q) for q in q_seed]
-        rotation_6 = _matmul([row[:3] for row in pose[:3]], self._tip_rotation_t)
-        tip, base, flange_m = self._tip_position, self._base, self._flange_m
-        wrist = [pose[i][3] - sum(rotation_6[i][j] * tip[j] for j in range(3))
-                 - flange_m * rotation_6[i][0] - base[i] for i in range(3)]
+        pose = np.asarray(target, dtype=float).tolist()
+        seed = np.asarray(q_seed, dtype=float).tolist()
+        rotation_6 = _matmul(pose, self._tip_rotation_t)
+        (tx, ty, tz), base, flange_m = self._tip_position, self._base, self._flange_m
+        wrist = [row[3] - (r0 * tx + r1 * ty + r2 * tz) - flange_m * r0 - offset
+                 for row, (r0, r1, r2), offset in zip(pose, rotation_6, base)]
         q1, q2, q3 = self._arm(wrist, seed)
         # R3 = Rz(q1) Ry(q2 + q3); the wrist turns R3^T R6.
         cz, sz = math.cos(q1), math.sin(q1)
@@ -83,8 +83,10 @@ class SphericalWristIK:
         reach = (radial * radial + height * height - self._lengths_sq) / 2.0
         spread = math.acos(max(-1.0, min(1.0, reach / self._elbow_norm)))
         centre = math.atan2(self._elbow_sin, self._elbow_cos)
-        q3 = min((_near(centre + sign * spread, q_seed[2]) for sign in (1.0, -1.0)),
-                 key=lambda angle: abs(angle - q_seed[2]))
+        q3 = _near(centre + spread, q_seed[2])
+        other_elbow = _near(centre - spread, q_seed[2])
+        if abs(other_elbow - q_seed[2]) < abs(q3 - q_seed[2]):
+            q3 = other_elbow
         c3, s3 = math.cos(q3), math.sin(q3)
         upper, fore = self._upper, self._fore
         # Ry(q) turns a vector's angle from z towards x by q: q2 = angle(w) - angle(v).
@@ -103,12 +105,13 @@ class SphericalWristIK:
         if sin_b < 1e-9:   # wrist singularity: Rx(q4 + q6) alone is fixed; keep q4
             q6 = _near(math.atan2(m[2][1], m[1][1]) - q_seed[3], q_seed[5])
             return q_seed[3], _near(math.atan2(0.0, m[0][0]), q_seed[4]), q6
-        best = None
-        for sign in (1.0, -1.0):
-            q4 = _near(math.atan2(sign * m[1][0], -sign * m[2][0]), q_seed[3])
-            q5 = _near(math.atan2(sign * sin_b, m[0][0]), q_seed[4])
-            q6 = _near(math.atan2(sign * m[0][1], sign * m[0][2]), q_seed[5])
-            distance = abs(q4 - q_seed[3]) + abs(q5 - q_seed[4]) + abs(q6 - q_seed[5])
-            if best is None or distance < best[0]:
-                best = (distance, q4, q5, q6)
-        return best[1:]
+        seed_4, seed_5, seed_6 = q_seed[3:]
+        q4 = _near(math.atan2(m[1][0], -m[2][0]), seed_4)
+        q5 = _near(math.atan2(sin_b, m[0][0]), seed_5)
+        q6 = _near(math.atan2(m[0][1], m[0][2]), seed_6)
+        # the flipped wrist: (q4 + pi, -q5, q6 + pi)
+        flipped = (_near(q4 + math.pi, seed_4), _near(-q5, seed_5), _near(q6 + math.pi, seed_6))
+        if (abs(flipped[0] - seed_4) + abs(flipped[1] - seed_5) + abs(flipped[2] - seed_6)
+                < abs(q4 - seed_4) + abs(q5 - seed_5) + abs(q6 - seed_6)):
+            return flipped
+        return q4, q5, q6
