@@ -1,18 +1,24 @@
 """
-Benchmark of the valve-body spiral attempt: wall time, real-time factor and steps/s.
+Benchmark of the simulated attempt: wall time, real-time factor and steps/s.
 
-Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N] [--rounds R]`` (one process,
-one core). Prints the machine, the settings, a sweep of the speed levers (control period,
-solver iterations, time step) to read as ratios on a busy machine, and where the time of a
-default attempt goes (cProfile).
+Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N] [--rounds R] [--against REV]``
+(one process, one core). Prints the machine, the settings, a sweep of the speed levers
+(control period, solver iterations, time step) on the valve body to read as ratios on a
+busy machine, and where the time of a default attempt goes (cProfile). ``--against REV``
+first times the default attempt of both tasks with the code of git revision ``REV`` and of
+this tree, in separate processes, rounds interleaved so that the load hits both alike.
 """
 
 import argparse
 import cProfile
 import dataclasses
+import json
 import os
 import platform
 import pstats
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
@@ -20,8 +26,13 @@ import pybullet
 
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.sim.cell import Cell, CellSettings
+from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
 
 TASK_OPTIONS = {'offset_range_m': 0.003}
+# task -> (reference genes, options) of the before/after comparison
+TASKS = {'valve_body': (valve_body_reference_genes, TASK_OPTIONS),
+         'pentagon_puzzle': (pentagon_reference_genes, {})}
+TREE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Where an attempt's wall time goes: (label, function name in the profile, time measure).
 PROFILE_PARTS = (
     ('physics (stepSimulation)', 'stepSimulation', 'tottime'),
@@ -56,18 +67,56 @@ def print_machine_and_settings(attempts):
     print()
 
 
-def measure(settings, attempts):
-    """Return (wall s per attempt, real-time factor, physics steps/s, success rate)."""
-    cell = Cell(task='valve_body', settings=settings, **TASK_OPTIONS)
-    genes = valve_body_reference_genes()
-    start = time.perf_counter()
+def measure(settings, attempts, task='valve_body'):
+    """Return (wall s per attempt, real-time factor, physics steps/s, success rate, CPU s)."""
+    reference_genes, options = TASKS[task]
+    cell = Cell(task=task, settings=settings, **options)
+    genes = reference_genes()
+    start, start_cpu = time.perf_counter(), time.process_time()
     results = [cell.run_attempt(genes, seed) for seed in range(attempts)]
-    wall_s = time.perf_counter() - start
+    wall_s, cpu_s = time.perf_counter() - start, time.process_time() - start_cpu
     cell.close()
     simulated_s = sum(result.time_s for result in results)
     steps = simulated_s / settings.time_step_s
     successes = sum(result.succeeded for result in results) / attempts
-    return wall_s / attempts, simulated_s / wall_s, steps / wall_s, successes
+    return wall_s / attempts, simulated_s / wall_s, steps / wall_s, successes, cpu_s / attempts
+
+
+def revision_tree(revision, folder):
+    """Write the ``masl_ros`` and ``urdf`` of git ``revision`` into ``folder``; return it."""
+    archive = subprocess.run(['git', '-C', TREE, 'archive', revision, 'masl_ros', 'urdf'],
+                             check=True, capture_output=True).stdout
+    subprocess.run(['tar', '-x', '-C', folder], input=archive, check=True)
+    return folder
+
+
+def measure_in(tree, task, attempts):
+    """Return :func:`measure` of the default settings run by the code in ``tree``."""
+    env = dict(os.environ, PYTHONPATH=tree)
+    output = subprocess.run([sys.executable, __file__, '--child', task, '--attempts',
+                             str(attempts)], env=env, cwd=tree, check=True,
+                            capture_output=True, text=True).stdout
+    return tuple(json.loads(output.splitlines()[-1]))
+
+
+def compare(revision, attempts, rounds):
+    """Print the default attempt of each task, ``revision``'s code against this tree's."""
+    with tempfile.TemporaryDirectory() as folder:
+        trees = {revision: revision_tree(revision, folder), 'this tree': TREE}
+        best = {}
+        for _ in range(rounds):
+            for task in TASKS:
+                for name, tree in trees.items():
+                    run = measure_in(tree, task, attempts)
+                    best[task, name] = min(best.get((task, name), run), run)
+    print(f'before/after: fastest of {rounds} interleaved rounds of {attempts} attempts, '
+          'default settings, separate processes')
+    print(f'{"task":16s} {"code":12s} {"wall/attempt":>12s} {"RTF":>6s} {"CPU/attempt":>11s} '
+          f'{"RTF CPU":>7s} {"success":>7s}')
+    for (task, name), (wall_s, rtf, _, success, cpu_s) in best.items():
+        print(f'{task:16s} {name:12s} {wall_s * 1e3:9.1f} ms {rtf:6.1f} {cpu_s * 1e3:8.1f} ms '
+              f'{rtf * wall_s / cpu_s:7.1f} {success:7.0%}')
+    print()
 
 
 def profile_shares(attempts):
@@ -111,8 +160,16 @@ def main():
     parser.add_argument('--attempts', type=int, default=40, help='seeded attempts per run')
     parser.add_argument('--rounds', type=int, default=3,
                         help='round-robin repeats of the sweep; the fastest round is shown')
+    parser.add_argument('--against', metavar='REV',
+                        help='first compare both tasks with the code of git revision REV')
+    parser.add_argument('--child', choices=sorted(TASKS), help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.child:   # one measurement for compare(), by the code on PYTHONPATH
+        print(json.dumps(measure(CellSettings(), args.attempts, args.child)))
+        return
     print_machine_and_settings(args.attempts)
+    if args.against:
+        compare(args.against, args.attempts, args.rounds)
     best = {}
     for _ in range(args.rounds):   # interleaved, so a busy spell hits all variants alike
         for name, settings in VARIANTS:
@@ -121,7 +178,7 @@ def main():
     print(f'fastest of {args.rounds} interleaved rounds of {args.attempts} attempts each')
     print(f'{"variant":58s} {"wall/attempt":>12s} {"RTF":>6s} {"steps/s":>8s} {"success":>7s}')
     for name, settings in VARIANTS:
-        wall_s, rtf, steps_s, success = best[name]
+        wall_s, rtf, steps_s, success, _ = best[name]
         changed = changed_settings(settings)
         print(f'{name:58s} {wall_s * 1e3:9.1f} ms {rtf:6.1f} {steps_s:8.0f} {success:7.0%}'
               + (f'   {changed}' if changed else ''))

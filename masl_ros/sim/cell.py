@@ -150,9 +150,10 @@ class Cell:
         if not self._in_contact():
             self.sensor.tare()
         self.sensor.wrench()
-        start = self._target.copy()
-        start_tcp, _ = self.robot.tcp_pose()
-        axis = start[:3, 2]
+        start_pose = np.asarray(self._target, dtype=float)
+        start = (start_pose[:3, :3].tolist(), start_pose[:3, 3].tolist())
+        start_tcp = self.robot.tcp_position()
+        axis = start_pose[:3, 2].tolist()
         dt_s = self.settings.time_step_s * self.settings.control_period_steps
         stage_time_s = 0.0
         while True:
@@ -162,7 +163,8 @@ class Cell:
             self._supervise(wrench, params)
             if self._on_tick is not None:
                 self._on_tick(self._state(wrench))
-            advance_m = float(np.dot(self.robot.tcp_pose()[0] - start_tcp, axis))
+            advance_m = sum((now - then) * along for now, then, along
+                            in zip(self.robot.tcp_position(), start_tcp, axis))
             if pattern.presses and advance_m >= params['depth_m']:
                 return
             if not pattern.presses and wrench[2] >= params['stop_force_n']:
@@ -198,11 +200,13 @@ class Cell:
                                                  f'limit {params["torque_limit_nm"]:g} N·m')
 
     def _command(self, start, reference):
-        """Send the arm to the start pose displaced by ``reference`` (tool frame)."""
-        c, s = np.cos(reference[3]), np.sin(reference[3])
-        target = start.copy()
-        target[:3, 3] = start[:3, 3] + start[:3, :3] @ reference[:3]
-        target[:3, :3] = start[:3, :3] @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        """Send the arm to the start pose (rotation rows, position) displaced by ``reference``."""
+        rotation, position = start
+        x_m, y_m, z_m, rz_rad = reference.tolist()
+        c, s = math.cos(rz_rad), math.sin(rz_rad)
+        # target = start . Trans(x, y, z) . Rz(rz), in the start pose's (tool) frame
+        target = [[r0 * c + r1 * s, r1 * c - r0 * s, r2, p + r0 * x_m + r1 * y_m + r2 * z_m]
+                  for (r0, r1, r2), p in zip(rotation, position)] + [[0.0, 0.0, 0.0, 1.0]]
         joints = self.robot.inverse_kinematics(target, self._joints_rad)
         robot = self.robot
         outside = robot.outside_limits(joints)

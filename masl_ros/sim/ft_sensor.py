@@ -19,7 +19,7 @@ class FtSensor:
         self.joint = joint
         pybullet.enableJointForceTorqueSensor(body, joint, True, physicsClientId=client)
         self.bias = np.zeros(6)
-        self._sum = np.zeros(6)
+        self._sum = [0.0] * 6
         self._count = 0
 
     def raw(self):
@@ -29,20 +29,21 @@ class FtSensor:
 
     def sample(self):
         """Accumulate the reading of the physics step just taken."""
-        self._sum += self.raw()
+        reading = pybullet.getJointState(self.body, self.joint, physicsClientId=self.client)[2]
+        self._sum = [total + value for total, value in zip(self._sum, reading)]
         self._count += 1
 
     def tare(self):
         """Zero the sensor on the current reading (free space: the tool weight only)."""
         self.bias = self.raw()
-        self._sum[:] = 0.0
+        self._sum = [0.0] * 6
         self._count = 0
 
     def wrench(self):
         """Return the tared wrench averaged over the samples since the last call."""
         if self._count == 0:
             return self.raw() - self.bias
-        mean = self._sum / self._count
-        self._sum[:] = 0.0
+        mean = np.array(self._sum) / self._count
+        self._sum = [0.0] * 6
         self._count = 0
         return mean - self.bias

@@ -103,6 +103,11 @@ class Robot:
                                       physicsClientId=self.client)
         return np.array(state[4]), np.array(state[5])
 
+    def tcp_position(self):
+        """Return the (x, y, z) of the TCP in world coordinates, m: the cheap half of tcp_pose."""
+        return pybullet.getLinkState(self.body, self.tcp_link, computeForwardKinematics=True,
+                                     physicsClientId=self.client)[4]
+
     def joint_state(self):
         """Return (positions rad, velocities rad/s) of the six arm joints."""
         states = pybullet.getJointStates(self.body, self.joint_indices,

@@ -58,7 +58,7 @@ class SphericalWristIK:
 
     def inverse(self, target, q_seed):
         """Return the joint positions (rad) nearest ``q_seed`` whose tip pose is ``target``."""
-        pose = np.asarray(target, dtype=float).tolist()
+        pose = target.tolist() if isinstance(target, np.ndarray) else target   # 4x4
         seed = np.asarray(q_seed, dtype=float).tolist()
         rotation_6 = _matmul(pose, self._tip_rotation_t)
         (tx, ty, tz), base, flange_m = self._tip_position, self._base, self._flange_m
