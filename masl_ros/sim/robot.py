@@ -133,7 +133,7 @@ class Robot:
         """Send joint position targets to the servo, within torque and data-sheet speed."""
         pybullet.setJointMotorControlArray(
             self.body, self.joint_indices, pybullet.POSITION_CONTROL,
-            targetPositions=[float(q) for q in positions_rad], forces=self._efforts_nm,
+            targetPositions=list(positions_rad), forces=self._efforts_nm,
             physicsClientId=self.client)
 
     def _limit_speeds(self):

@@ -19,13 +19,16 @@ _TURN = 2.0 * math.pi
 
 def _near(angle, seed):
     """Return ``angle`` plus the whole turns that bring it nearest ``seed``."""
+    if -math.pi <= seed - angle <= math.pi:   # the common case: no turn to add
+        return angle
     return angle + _TURN * round((seed - angle) / _TURN)
 
 
 def _matmul(a, b):
-    """Return the product of two 3x3 matrices given as nested lists."""
-    return [[a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
-            for i in range(3)]
+    """Return the product of two 3x3 matrices given as nested lists (rows)."""
+    (a0, a1, a2), (b0, b1, b2) = a[:3], b
+    return [[row[0] * b0[j] + row[1] * b1[j] + row[2] * b2[j] for j in (0, 1, 2)]
+            for row in (a0, a1, a2)]
 
 
 class SphericalWristIK:
@@ -57,9 +60,9 @@ class SphericalWristIK:
         self._upper, self._fore = upper.tolist(), fore.tolist()
 
     def inverse(self, target, q_seed):
-        """Return the joint positions (rad) nearest ``q_seed`` whose tip pose is ``target``."""
+        """Return the joint positions (rad, a list) nearest ``q_seed`` whose tip is ``target``."""
         pose = target.tolist() if isinstance(target, np.ndarray) else target   # 4x4
-        seed = np.asarray(q_seed, dtype=float).tolist()
+        seed = [float(q) for q in q_seed]
         rotation_6 = _matmul(pose, self._tip_rotation_t)
         (tx, ty, tz), base, flange_m = self._tip_position, self._base, self._flange_m
         wrist = [row[3] - (r0 * tx + r1 * ty + r2 * tz) - flange_m * r0 - offset
@@ -70,7 +73,7 @@ class SphericalWristIK:
         cy, sy = math.cos(q2 + q3), math.sin(q2 + q3)
         arm_rotation_t = [[cz * cy, sz * cy, -sy], [-sz, cz, 0.0], [cz * sy, sz * sy, cy]]
         q4, q5, q6 = self._wrist(_matmul(arm_rotation_t, rotation_6), seed)
-        return np.array([q1, q2, q3, q4, q5, q6])
+        return [q1, q2, q3, q4, q5, q6]
 
     def _arm(self, wrist, q_seed):
         """Return joints 1-3 that put the wrist centre at ``wrist`` (from joint 1's origin)."""
