@@ -1,12 +1,12 @@
 """
 Benchmark of the simulated attempt: wall time, real-time factor and steps/s.
 
-Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N] [--rounds R] [--against REV]``
+Run: ``.venv/bin/python benchmarks/bench_sim.py [--attempts N] [--rounds R] [--against REV..]``
 (one process, one core). Prints the machine, the settings, a sweep of the speed levers
 (control period, solver iterations, time step) on the valve body to read as ratios on a
-busy machine, and where the time of a default attempt goes (cProfile). ``--against REV``
-first times the default attempt of both tasks with the code of git revision ``REV`` and of
-this tree, in separate processes, rounds interleaved so that the load hits both alike.
+busy machine, and where the time of a default attempt goes (cProfile). ``--against REV..``
+first times the default attempt of both tasks with the code of each git revision and of
+this tree, in separate processes, rounds interleaved so that the load hits all alike.
 """
 
 import argparse
@@ -86,6 +86,7 @@ def revision_tree(revision, folder):
     """Write the ``masl_ros`` and ``urdf`` of git ``revision`` into ``folder``; return it."""
     archive = subprocess.run(['git', '-C', TREE, 'archive', revision, 'masl_ros', 'urdf'],
                              check=True, capture_output=True).stdout
+    os.makedirs(folder)
     subprocess.run(['tar', '-x', '-C', folder], input=archive, check=True)
     return folder
 
@@ -99,10 +100,12 @@ def measure_in(tree, task, attempts):
     return tuple(json.loads(output.splitlines()[-1]))
 
 
-def compare(revision, attempts, rounds):
-    """Print the default attempt of each task, ``revision``'s code against this tree's."""
+def compare(revisions, attempts, rounds):
+    """Print the default attempt of each task with the code of each of ``revisions`` and ours."""
     with tempfile.TemporaryDirectory() as folder:
-        trees = {revision: revision_tree(revision, folder), 'this tree': TREE}
+        trees = {revision: revision_tree(revision, os.path.join(folder, revision))
+                 for revision in revisions}
+        trees['this tree'] = TREE
         best = {}
         for _ in range(rounds):
             for task in TASKS:
@@ -113,7 +116,8 @@ def compare(revision, attempts, rounds):
           'default settings, separate processes')
     print(f'{"task":16s} {"code":12s} {"wall/attempt":>12s} {"RTF":>6s} {"CPU/attempt":>11s} '
           f'{"RTF CPU":>7s} {"success":>7s}')
-    for (task, name), (wall_s, rtf, _, success, cpu_s) in best.items():
+    for (task, name), (wall_s, rtf, _, success, cpu_s) in sorted(
+            best.items(), key=lambda item: list(TASKS).index(item[0][0])):
         print(f'{task:16s} {name:12s} {wall_s * 1e3:9.1f} ms {rtf:6.1f} {cpu_s * 1e3:8.1f} ms '
               f'{rtf * wall_s / cpu_s:7.1f} {success:7.0%}')
     print()
@@ -160,8 +164,8 @@ def main():
     parser.add_argument('--attempts', type=int, default=40, help='seeded attempts per run')
     parser.add_argument('--rounds', type=int, default=3,
                         help='round-robin repeats of the sweep; the fastest round is shown')
-    parser.add_argument('--against', metavar='REV',
-                        help='first compare both tasks with the code of git revision REV')
+    parser.add_argument('--against', metavar='REV', nargs='+', default=[],
+                        help='first compare both tasks with the code of these git revisions')
     parser.add_argument('--child', choices=sorted(TASKS), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:   # one measurement for compare(), by the code on PYTHONPATH
