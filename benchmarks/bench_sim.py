@@ -36,7 +36,7 @@ TREE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Where an attempt's wall time goes: (label, function name in the profile, time measure).
 PROFILE_PARTS = (
     ('physics (stepSimulation)', 'stepSimulation', 'tottime'),
-    ('inverse kinematics (numpy)', 'inverse', 'cumtime'),
+    ('inverse kinematics (closed form)', 'inverse', 'cumtime'),
     ('F/T sensor reads', 'sample', 'cumtime'),
     ('joint servo commands', 'command', 'cumtime'),
 )
