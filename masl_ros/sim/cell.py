@@ -159,7 +159,7 @@ class Cell:
         while True:
             if self._stop is not None and self._stop():
                 raise AttemptStopped(f'stopped after {self._time_s:.2f} s of simulated time')
-            wrench = self.sensor.wrench()
+            wrench = self.sensor.wrench().tolist()   # floats: cheaper per tick than numpy
             self._supervise(wrench, params)
             if self._on_tick is not None:
                 self._on_tick(self._state(wrench))
@@ -188,7 +188,7 @@ class Cell:
             self._time_s += dt_s
 
     def _supervise(self, wrench, params):
-        fx, fy, fz, mx, my, mz = wrench.tolist()
+        fx, fy, fz, mx, my, mz = wrench
         force_n = math.sqrt(fx * fx + fy * fy + fz * fz)
         torque_nm = math.sqrt(mx * mx + my * my + mz * mz)
         self._forces_n.append(fz)
@@ -225,5 +225,5 @@ class Cell:
 
     def _state(self, wrench):
         positions, velocities = self.robot.joint_state()
-        return CellState(self._time_s, tuple(float(v) for v in wrench), self.robot.joint_names,
+        return CellState(self._time_s, tuple(wrench), self.robot.joint_names,
                          tuple(positions), tuple(velocities))

@@ -68,7 +68,7 @@ class Admittance:
         axial force loop by a feed at that speed (the press's approach). Returns the offset.
         """
         settings = self.settings
-        fx, fy, fz, _, _, mz = (float(value) for value in wrench_tool)
+        fx, fy, fz, _, _, mz = wrench_tool
         x_m, y_m, z_m, rz_rad = self.offset.tolist()
         axial = ((force_ref_n - fz) / settings.damping_axial_n_s_m
                  if axial_speed_m_s is None else axial_speed_m_s)
