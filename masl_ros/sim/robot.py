@@ -137,7 +137,12 @@ class Robot:
             physicsClientId=self.client)
 
     def _limit_speeds(self):
-        """Set each servo's speed limit once: pybullet keeps it (the array call cannot set it)."""
+        """
+        Set each servo's data-sheet speed limit once, holding the loaded (zero) pose.
+
+        pybullet keeps a servo's speed limit until it is set again, and the per-tick
+        ``setJointMotorControlArray`` cannot set it.
+        """
         for index, speed, effort in zip(self.joint_indices, self.max_speed_rad_s,
                                         self.max_effort_nm):
             pybullet.setJointMotorControl2(
