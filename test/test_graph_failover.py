@@ -4,6 +4,9 @@ import signal
 
 import pytest
 
+from graph_helpers import wait_for_subscriber
+from masl_interfaces.msg import GeneSequence
+from masl_ros.nodes.controller import TRIAL_QOS
 from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import wait_until
 
@@ -12,8 +15,14 @@ pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
 def test_a_killed_cells_attempts_go_to_the_other_and_the_run_completes(
         processes, in_process, tmp_path):
+    probe = in_process.plain_node('probe')
     for name in ('cell_1', 'cell_2'):
         processes.start(name, 'controller', namespace=name)
+    # Both cells listening before the driver starts: 36 attempts take about a second, so a
+    # cell that joins later than that finds the run over.
+    for name in ('cell_1', 'cell_2'):
+        wait_for_subscriber(probe.create_publisher(GeneSequence, f'/{name}/gene_sequence',
+                                                   TRIAL_QOS), 60.0)
     driver = in_process.add(GaDriver, parameters={
         'store_path': str(tmp_path / 'trials.db'), 'run_id': 'failover', 'n_clans': 1,
         'n_children': 5, 'n_repeats': 2, 'n_generations': 3, 'attempt_timeout_s': 3.0,
