@@ -1,6 +1,7 @@
 """The simulated IRC5 cell: runs gene sequences as force-controlled primitives on a task."""
 
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 import pybullet
@@ -68,8 +69,8 @@ class Cell:
         self.robot.contact_links(self.task.contact_links())
         self.sensor = FtSensor(client, self.robot.body, self.robot.sensor_joint)
         self.task.build(client, self.robot)
-        self.home_joints_rad = self.robot.chain.inverse(self.task.home_pose(),
-                                                        SEED_JOINTS_RAD, iterations=30)
+        self.home_joints_rad = self.robot.inverse_kinematics(self.task.home_pose(),
+                                                             SEED_JOINTS_RAD)
         self.robot.set_joints(self.home_joints_rad)
         self._initial_state = pybullet.saveState(physicsClientId=client)
 
@@ -87,8 +88,7 @@ class Cell:
         on the tool weight alone; a task that starts the part in contact is refused.
         """
         pybullet.restoreState(self._initial_state, physicsClientId=self.client)
-        start = self.robot.chain.inverse(self.task.start_pose(rng), self.home_joints_rad,
-                                         iterations=10)
+        start = self.robot.inverse_kinematics(self.task.start_pose(rng), self.home_joints_rad)
         self.robot.set_joints(start)
         self._joints_rad = start
         self._target = self.robot.chain.forward(start)
@@ -150,19 +150,21 @@ class Cell:
         if not self._in_contact():
             self.sensor.tare()
         self.sensor.wrench()
-        start = self._target.copy()
-        start_tcp, _ = self.robot.tcp_pose()
-        axis = start[:3, 2]
+        start_pose = np.asarray(self._target, dtype=float)
+        start = (start_pose[:3, :3].tolist(), start_pose[:3, 3].tolist())
+        start_tcp = self.robot.tcp_position()
+        axis = start_pose[:3, 2].tolist()
         dt_s = self.settings.time_step_s * self.settings.control_period_steps
         stage_time_s = 0.0
         while True:
             if self._stop is not None and self._stop():
                 raise AttemptStopped(f'stopped after {self._time_s:.2f} s of simulated time')
-            wrench = self.sensor.wrench()
+            wrench = self.sensor.wrench().tolist()   # floats: cheaper per tick than numpy
             self._supervise(wrench, params)
             if self._on_tick is not None:
                 self._on_tick(self._state(wrench))
-            advance_m = float(np.dot(self.robot.tcp_pose()[0] - start_tcp, axis))
+            advance_m = sum((now - then) * along for now, then, along
+                            in zip(self.robot.tcp_position(), start_tcp, axis))
             if pattern.presses and advance_m >= params['depth_m']:
                 return
             if not pattern.presses and wrench[2] >= params['stop_force_n']:
@@ -186,9 +188,10 @@ class Cell:
             self._time_s += dt_s
 
     def _supervise(self, wrench, params):
-        force_n = float(np.linalg.norm(wrench[:3]))
-        torque_nm = float(np.linalg.norm(wrench[3:]))
-        self._forces_n.append(float(wrench[2]))
+        fx, fy, fz, mx, my, mz = wrench
+        force_n = math.sqrt(fx * fx + fy * fy + fz * fz)
+        torque_nm = math.sqrt(mx * mx + my * my + mz * mz)
+        self._forces_n.append(fz)
         if force_n > params['force_limit_n']:
             raise _StageEnd(Outcome.FORCE_LIMIT, f'force {force_n:.3f} N exceeds the limit '
                                                  f'{params["force_limit_n"]:g} N')
@@ -197,18 +200,20 @@ class Cell:
                                                  f'limit {params["torque_limit_nm"]:g} N·m')
 
     def _command(self, start, reference):
-        """Send the arm to the start pose displaced by ``reference`` (tool frame)."""
-        c, s = np.cos(reference[3]), np.sin(reference[3])
-        target = start.copy()
-        target[:3, 3] = start[:3, 3] + start[:3, :3] @ reference[:3]
-        target[:3, :3] = start[:3, :3] @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        """Send the arm to the start pose (rotation rows, position) displaced by ``reference``."""
+        rotation, position = start
+        x_m, y_m, z_m, rz_rad = reference.tolist()
+        c, s = math.cos(rz_rad), math.sin(rz_rad)
+        # target = start . Trans(x, y, z) . Rz(rz), in the start pose's (tool) frame
+        target = [[r0 * c + r1 * s, r1 * c - r0 * s, r2, p + r0 * x_m + r1 * y_m + r2 * z_m]
+                  for (r0, r1, r2), p in zip(rotation, position)] + [[0.0, 0.0, 0.0, 1.0]]
         joints = self.robot.inverse_kinematics(target, self._joints_rad)
         robot = self.robot
-        outside = np.flatnonzero((joints < robot.lower_rad) | (joints > robot.upper_rad))
-        if outside.size:
+        outside = robot.outside_limits(joints)
+        if outside:
             # The IRC5 stops the program on a joint out of range (position supervision);
             # none of the paper's failures (time, force, pattern) fits, so it is ERROR.
-            k = int(outside[0])
+            k = outside[0]
             raise _StageEnd(Outcome.ERROR, f'joint limit: {robot.joint_names[k]} target '
                                            f'{joints[k]:.3f} rad is outside its limits '
                                            f'[{robot.lower_rad[k]:.3f}, '
@@ -220,5 +225,5 @@ class Cell:
 
     def _state(self, wrench):
         positions, velocities = self.robot.joint_state()
-        return CellState(self._time_s, tuple(float(v) for v in wrench), self.robot.joint_names,
+        return CellState(self._time_s, tuple(wrench), self.robot.joint_names,
                          tuple(positions), tuple(velocities))

@@ -8,6 +8,7 @@ import numpy as np
 import pybullet
 
 from masl_ros.sim.kinematics import SerialChain
+from masl_ros.sim.wrist_ik import SphericalWristIK
 
 
 def _urdf_dir():
@@ -60,6 +61,7 @@ class Robot:
         self.client = client
         urdf_text = merged_urdf(tool_file, substitutions)
         self.chain = SerialChain(urdf_text, 'base_link', 'tcp')
+        self._ik = SphericalWristIK(self.chain)
         with tempfile.NamedTemporaryFile('w', suffix='.urdf', delete=False) as handle:
             handle.write(urdf_text)
         try:
@@ -75,6 +77,9 @@ class Robot:
         self.upper_rad = np.array([joints[name][9] for name in ARM_JOINTS])
         self.max_speed_rad_s = np.array([joints[name][11] for name in ARM_JOINTS])
         self.max_effort_nm = np.array([joints[name][10] for name in ARM_JOINTS])
+        self._efforts_nm = [float(effort) for effort in self.max_effort_nm]
+        self._limits_rad = list(zip(self.lower_rad.tolist(), self.upper_rad.tolist()))
+        self._limit_speeds()
         self.sensor_joint = joints[SENSOR_JOINT][0]
         self.tcp_link = self.link_index['tcp']
         for link in range(-1, pybullet.getNumJoints(self.body, physicsClientId=client)):
@@ -98,6 +103,11 @@ class Robot:
                                       physicsClientId=self.client)
         return np.array(state[4]), np.array(state[5])
 
+    def tcp_position(self):
+        """Return the (x, y, z) of the TCP in world coordinates, m: the cheap half of tcp_pose."""
+        return pybullet.getLinkState(self.body, self.tcp_link, computeForwardKinematics=True,
+                                     physicsClientId=self.client)[4]
+
     def joint_state(self):
         """Return (positions rad, velocities rad/s) of the six arm joints."""
         states = pybullet.getJointStates(self.body, self.joint_indices,
@@ -111,13 +121,30 @@ class Robot:
         self.command(positions_rad)
 
     def inverse_kinematics(self, target, q_seed):
-        """Return joint positions (rad) putting the TCP at ``target`` (4x4, world)."""
-        return self.chain.inverse(target, q_seed)
+        """Return the joint positions (rad) nearest ``q_seed`` putting the TCP at ``target``."""
+        return self._ik.inverse(target, q_seed)
+
+    def outside_limits(self, positions_rad):
+        """Return the indices of the joints whose ``positions_rad`` are beyond their limits."""
+        return [k for k, (q, (lower, upper)) in enumerate(zip(positions_rad, self._limits_rad))
+                if q < lower or q > upper]
 
     def command(self, positions_rad):
         """Send joint position targets to the servo, within torque and data-sheet speed."""
-        for index, q, speed, effort in zip(self.joint_indices, positions_rad,
-                                           self.max_speed_rad_s, self.max_effort_nm):
+        pybullet.setJointMotorControlArray(
+            self.body, self.joint_indices, pybullet.POSITION_CONTROL,
+            targetPositions=list(positions_rad), forces=self._efforts_nm,
+            physicsClientId=self.client)
+
+    def _limit_speeds(self):
+        """
+        Set each servo's data-sheet speed limit once, holding the loaded (zero) pose.
+
+        pybullet keeps a servo's speed limit until it is set again, and the per-tick
+        ``setJointMotorControlArray`` cannot set it.
+        """
+        for index, speed, effort in zip(self.joint_indices, self.max_speed_rad_s,
+                                        self.max_effort_nm):
             pybullet.setJointMotorControl2(
-                self.body, index, pybullet.POSITION_CONTROL, targetPosition=float(q),
+                self.body, index, pybullet.POSITION_CONTROL, targetPosition=0.0,
                 force=float(effort), maxVelocity=float(speed), physicsClientId=self.client)
