@@ -47,8 +47,12 @@ class Learner:
     Attempts are keyed by ``(run_id, trial_id, repeat)``: the same attempt from
     the trial store and from the result topic is kept once. Thread-safe:
     ``add`` and the queries may run while ``refit`` trains in another thread;
-    queries use the last completed fit.
+    queries use the last completed fit. A query pinned to a run (``run_id`` and
+    ``min_attempts``) is answered from a fit on that run's attempts only, kept per
+    run: whatever else is logged (other runs, attempts run by hand) does not change it.
     """
+
+    KEPT_RUN_FITS = 8   # run-pinned fits kept for reuse, the most recently used
 
     def __init__(self, lo, hi, mutable, scoring: Scoring,
                  make_model: Callable[[np.ndarray, np.ndarray], PerformanceModel],
@@ -77,7 +81,8 @@ class Learner:
         self._generations = {}
         self._sequences_at_fit = 0
         self._generations_at_fit = {}
-        self.fit: Optional[Fit] = None
+        self.fit: Optional[Fit] = None   # the background fit, on every attempt logged
+        self._run_fits = collections.OrderedDict()   # run_id -> its run-pinned Fit
         self.n_unconverged_fits = 0  # fits stopped by the model's epoch cap
 
     @property
@@ -128,17 +133,18 @@ class Learner:
         """Per-sequence mean score and spread of every attempt logged so far."""
         return self._snapshot()[0]
 
-    def _snapshot(self) -> tuple:
+    def _snapshot(self, run_id: str = None) -> tuple:
         """
-        Return the training set with the counts it holds.
+        Return the training set (of ``run_id``'s attempts only, if given) with its counts.
 
         Attempts are taken in key order, not arrival order, so that the same attempts
         always give the same training set (and, seeded, the same model).
         """
         with self._lock:
-            rows = sorted(self._rows, key=lambda r: r[0])
+            rows = sorted((r for r in self._rows if run_id is None or r[0][0] == run_id),
+                          key=lambda r: r[0])
             sequences, generations = self.n_sequences, dict(self._generations)
-            run_attempts = dict(self._run_attempts)
+            run_attempts = dict(self._run_attempts) if run_id is None else {run_id: len(rows)}
         if not rows:
             raise NotTrained('nothing to fit: no attempts logged')
         data = group_repeats(np.array([r[1] for r in rows]), np.array([r[2] for r in rows]))
@@ -148,20 +154,17 @@ class Learner:
         """Fit a new model on everything logged so far and make it the one that answers."""
         with self._fitting:
             data, sequences, generations, run_attempts = self._snapshot()
-            started = time.perf_counter()
-            model = self.make_model(self.lo, self.hi).fit(data.genes, data.mean)
-            self.fit = Fit(model, data, time.perf_counter() - started, run_attempts)
-            self.n_unconverged_fits += not getattr(model, 'converged_', True)
+            self.fit = self._train(data, run_attempts)
             self._sequences_at_fit, self._generations_at_fit = sequences, generations
             return self.fit
 
     def fit_covering(self, run_id: str, min_attempts: int, timeout_s: float) -> Fit:
         """
-        Return a fit on at least ``min_attempts`` attempts of ``run_id``, refitting if needed.
+        Return a fit on the attempts of ``run_id`` only, at least ``min_attempts`` of them.
 
         Waits up to ``timeout_s`` for attempts still on their way. A driver asking with
         the count it has committed so ranks on exactly the data it has, whatever the
-        timing of results and background fits.
+        timing of results and background fits and whatever else is on the graph.
         """
         deadline = time.monotonic() + timeout_s
         while self._run_attempts[run_id] < min_attempts:
@@ -169,13 +172,33 @@ class Learner:
                 raise NotTrained(f'has {self._run_attempts[run_id]} of the {min_attempts} '
                                  f'attempts of run {run_id!r} after {timeout_s:g} s')
             time.sleep(0.005)
-        if self.n_sequences < self.min_sequences:
-            self._fitted()  # raises NotTrained with the counts
         with self._fitting:
-            fit = self.fit
-            if fit is not None and fit.run_attempts.get(run_id, 0) >= min_attempts:
-                return fit
-        return self.refit()
+            fit = self._run_fits.get(run_id)
+            if fit is None or fit.run_attempts[run_id] < min_attempts:
+                fit = self._fit_run(run_id)
+            self._run_fits[run_id] = fit
+            self._run_fits.move_to_end(run_id)
+            while len(self._run_fits) > self.KEPT_RUN_FITS:
+                self._run_fits.popitem(last=False)
+            return fit
+
+    def _fit_run(self, run_id: str) -> Fit:
+        data, _, _, run_attempts = self._snapshot(run_id)
+        if data.n_sequences < self.min_sequences:
+            raise NotTrained(f'not trained for run {run_id!r}: {run_attempts[run_id]} '
+                             f'attempts on {data.n_sequences} sequences logged, '
+                             f'{self.min_sequences} sequences needed')
+        return self._train(data, run_attempts)
+
+    def _train(self, data: TrainingSet, run_attempts: dict) -> Fit:
+        started = time.perf_counter()
+        model = self.make_model(self.lo, self.hi).fit(data.genes, data.mean)
+        self.n_unconverged_fits += not getattr(model, 'converged_', True)
+        return Fit(model, data, time.perf_counter() - started, run_attempts)
+
+    def run_fit(self, run_id: str) -> Optional[Fit]:
+        """Return the last run-pinned fit of ``run_id``, or None."""
+        return self._run_fits.get(run_id)
 
     def _fitted(self) -> Fit:
         fit = self.fit
@@ -184,7 +207,8 @@ class Learner:
                              f'sequences logged, {self.min_sequences} sequences needed')
         return fit
 
-    def _fit_for(self, run_id: str, min_attempts: int, timeout_s: float) -> Fit:
+    def fit_for(self, run_id: str = '', min_attempts: int = 0, timeout_s: float = 5.0) -> Fit:
+        """Return the fit that answers: run-pinned (``fit_covering``) or the background one."""
         if min_attempts > 0:
             return self.fit_covering(run_id, min_attempts, timeout_s)
         return self._fitted()
@@ -192,7 +216,7 @@ class Learner:
     def predict(self, candidates, run_id: str = '', min_attempts: int = 0,
                 timeout_s: float = 5.0) -> np.ndarray:
         """Predict the score of each candidate gene sequence (rows); see ``fit_covering``."""
-        fit = self._fit_for(run_id, min_attempts, timeout_s)
+        fit = self.fit_for(run_id, min_attempts, timeout_s)
         return predicted_scores(fit.model)(candidates)
 
     def quality(self, reference=None, grid_step: float = 0.1, half_width: int = 1,
@@ -205,7 +229,7 @@ class Learner:
         ``fit_covering`` for ``run_id`` and ``min_attempts``. A surface of more than
         ``max_surface_points`` points raises ``quality.SurfaceTooLarge``.
         """
-        fit = self._fit_for(run_id, min_attempts, timeout_s)
+        fit = self.fit_for(run_id, min_attempts, timeout_s)
         if reference is None or len(reference) == 0:
             reference = fit.data.genes[int(np.argmax(fit.data.mean))]
         return assess_quality(predicted_scores(fit.model), fit.data, self.lo, self.hi,

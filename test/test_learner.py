@@ -222,7 +222,7 @@ def test_a_request_naming_min_attempts_waits_for_them_and_fits_on_them():
     scores = learner.predict([genes(9)], run_id='run', min_attempts=10, timeout_s=10.0)
     late.join()
     assert scores.shape == (1,)
-    assert learner.fit.run_attempts == {'run': 10}
+    assert learner.run_fit('run').run_attempts == {'run': 10}
 
 
 def test_a_request_whose_attempts_never_arrive_is_refused_with_the_counts():
@@ -257,3 +257,19 @@ def test_predictions_far_outside_the_data_stay_inside_the_score_range():
     scores = learner.predict(corners)
     assert np.all((scores >= 0.0) & (scores <= 1.0))
     np.testing.assert_allclose(scores, np.clip(raw, 0.0, 1.0))
+
+
+def test_a_run_pinned_request_is_answered_from_that_runs_attempts_only():
+    alone = make_learner(min_sequences=3)
+    crowded = make_learner(min_sequences=3)
+    for learner in (alone, crowded):
+        log_sequences(learner, 6, repeats=2, run_id='assisted')
+    log_sequences(crowded, 5, start=6, run_id='other run')
+    log_sequences(crowded, 5, start=11, run_id='')   # RunAttempt calls made by hand
+    crowded.refit()   # a background fit on everything: not the one a pinned request uses
+    candidates = [genes(20), genes(21), genes(22)]
+    np.testing.assert_array_equal(
+        crowded.predict(candidates, run_id='assisted', min_attempts=12),
+        alone.predict(candidates, run_id='assisted', min_attempts=12))
+    assert crowded.quality(run_id='assisted', min_attempts=12).quality == alone.quality(
+        run_id='assisted', min_attempts=12).quality

@@ -10,7 +10,7 @@ from rclpy.node import Node
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.ga import AttemptKey, parse_trial_id
-from masl_ros.learner import Learner, NotTrained, REFIT_POLICIES
+from masl_ros.learner import Learner, NotTrained, predicted_scores, REFIT_POLICIES
 from masl_ros.model import PerformanceModel
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, quality_response
@@ -189,13 +189,14 @@ class Model(Node):
                                 f'split the batch')
         try:
             self._catch_up(request)
-            response.scores = self.learner.predict(
-                np.asarray(request.genes).reshape(-1, n), request.run_id,
-                request.min_attempts, self.config['sync_timeout_s']).tolist()
+            fit = self.learner.fit_for(request.run_id, request.min_attempts,
+                                       self.config['sync_timeout_s'])
+            response.scores = predicted_scores(fit.model)(
+                np.asarray(request.genes).reshape(-1, n)).tolist()
         except (NotTrained, ValueError) as error:
             return self._refuse('predict', response, str(error))
-        response.success = True
-        response.n_sequences = self.learner.fit.data.n_sequences
+        response.success = response.trained = True
+        response.n_sequences = fit.data.n_sequences
         response.message = f'{len(response.scores)} candidates predicted'
         return response
 
@@ -213,7 +214,7 @@ class Model(Node):
                                 f'{error} (parameter max_quality_points)')
         except (NotTrained, ValueError) as error:
             return self._refuse('get_quality', response, str(error))
-        response.success = True
+        response.success = response.trained = True
         response.message = quality.sampling
         return quality_response(quality, response)
 
