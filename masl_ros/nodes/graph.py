@@ -48,13 +48,14 @@ class GraphTimeout(RuntimeError):
     """
 
 
-def wait_until(condition: Callable[[], bool], timeout_s: float, what: str) -> None:
+def wait_until(condition: Callable[[], bool], timeout_s: float, what: str,
+               poll_s: float = 0.02) -> None:
     """Poll ``condition`` until it holds; raise GraphTimeout naming ``what`` if it never does."""
     deadline = time.monotonic() + timeout_s
     while not condition():
         if time.monotonic() > deadline:
             raise GraphTimeout(f'timed out after {timeout_s:.0f} s waiting for {what}')
-        time.sleep(0.02)
+        time.sleep(poll_s)
 
 
 class InProcessGraph:

@@ -6,9 +6,12 @@ from typing import Callable
 
 import numpy as np
 from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from masl_interfaces.srv import GetQuality, Predict
+
+RESEND_PERIOD_S = 1.0   # a request unanswered this long is sent again (until the timeout)
 
 
 class ModelClient:
@@ -16,7 +19,8 @@ class ModelClient:
     Call the model node from inside a GA callback and wait for the answer.
 
     Its clients have a callback group of their own, so the answer is handled while the
-    calling callback waits (the node must spin in a multi-threaded executor). Every
+    calling callback waits (the node must spin in a multi-threaded executor); called
+    before the node spins (from its constructor), the call spins the node itself. Every
     request names the run and the attempts committed so far: the model answers from a
     fit on exactly those, which makes assisted runs reproducible. Failures raise; the
     child-selection strategies then fall back to unassisted children and say why.
@@ -24,6 +28,8 @@ class ModelClient:
 
     def __init__(self, node: Node, model_node: str, timeout_s: float, run_id: str,
                  committed: Callable[[], int]):
+        self._node = node
+        self._building = SingleThreadedExecutor(context=node.context)   # see _wait
         group = ReentrantCallbackGroup()
         self._predict = node.create_client(Predict, model_node + '/predict',
                                            callback_group=group)
@@ -55,15 +61,40 @@ class ModelClient:
             min_attempts=self.committed())).quality
 
     def _call(self, client, request):
+        """
+        Send ``request`` and return the answer, sending again every ``RESEND_PERIOD_S``.
+
+        A request sent just after the service was discovered can be lost while the model
+        has not yet discovered this client (a driver resumed at a generation boundary
+        asks at once); the model's answers are pure, so a repeat is harmless.
+        """
         if not client.service_is_ready():
             raise RuntimeError(f'{client.srv_name} is not on the graph')
-        answered = threading.Event()
-        future = client.call_async(request)
-        future.add_done_callback(lambda _: answered.set())
-        if not answered.wait(self.timeout_s):
+        deadline = time.monotonic() + self.timeout_s
+        while True:
+            future = client.call_async(request)
+            if self._wait(future, min(RESEND_PERIOD_S, deadline - time.monotonic())):
+                break
             client.remove_pending_request(future)
-            raise TimeoutError(f'{client.srv_name} did not answer within {self.timeout_s} s')
+            if time.monotonic() >= deadline:
+                raise TimeoutError(f'{client.srv_name} did not answer within '
+                                   f'{self.timeout_s} s')
         response = future.result()
         if not response.success:
             raise RuntimeError(response.message)
         return response
+
+    def _wait(self, future, timeout_s: float) -> bool:
+        """Wait for ``future``; spin the node here if no executor spins it yet."""
+        if self._node.executor not in (None, self._building):
+            answered = threading.Event()
+            future.add_done_callback(lambda _: answered.set())
+            return answered.wait(timeout_s)
+        # Called while the node is being built (a run resumed at a generation boundary
+        # plans its next generation there): no executor spins it yet to take the answer.
+        self._building.add_node(self._node)
+        try:
+            self._building.spin_until_future_complete(future, timeout_sec=timeout_s)
+        finally:
+            self._building.remove_node(self._node)
+        return future.done()
