@@ -76,6 +76,13 @@ def broken_file(tmp_path, node_name, text):
      "'no_such_task' is not one of pentagon_puzzle, valve_body"),
     (Model, 'model', 'task: no_such_task',
      "'no_such_task' is not one of '' (empty), pentagon_puzzle, valve_body"),
+    (Model, 'model', 'hidden_layer_sizes: []',
+     'hidden_layer_sizes: no value (an empty list has no type in ROS parameters); '
+     'allowed: list like [20]'),
+    (Model, 'model', 'hidden_layer_sizes: [20, 0]',
+     'hidden_layer_sizes: element 0 is outside [1, 1000]'),
+    (Model, 'model', 'max_epochs: 0', 'max_epochs'),
+    (Model, 'model', 'grid_step: 0.0', 'grid_step'),
 ])
 def test_a_broken_parameter_file_names_the_parameter_and_what_is_allowed(
         node_class, node_name, text, named, ros_domain, tmp_path):
@@ -105,6 +112,20 @@ def test_inconsistent_ga_vectors_are_all_named_at_once(ros_domain, tmp_path):
               grandparent=grandparent.tolist())
     message = str(error.value)
     assert '3 problem(s)' in message, message
+
+
+@pytest.mark.parametrize('bounds, named', [
+    ({'gene_hi': [-1.0] + valve_body_ga_parameters()['hi'].tolist()[1:]},
+     'bound of element 0: lo 1.0 > hi -1.0'),
+    ({'gene_lo': [0.0, 0.0]}, 'hi has 20 elements, expected 2'),
+    ({'mutable': [True] * 3}, 'mutable has 3 elements, expected 20'),
+])
+def test_the_model_refuses_an_inconsistent_gene_space_at_start(
+        bounds, named, ros_domain, tmp_path):
+    with pytest.raises(ParameterError) as error:
+        build(Model, ros_domain, tmp_path, **bounds)
+    message = str(error.value)
+    assert 'gene_lo, gene_hi, mutable' in message and named in message, message
 
 
 def test_a_mutable_mask_of_the_wrong_length_is_named(ros_domain, tmp_path):

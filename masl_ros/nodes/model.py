@@ -10,6 +10,7 @@ from rclpy.node import Node
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.ga import AttemptKey, parse_trial_id
+from masl_ros.gene_space import ConfigError, GeneSpace
 from masl_ros.learner import Learner, NotTrained, predicted_scores, REFIT_POLICIES
 from masl_ros.model import PerformanceModel
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
@@ -62,6 +63,11 @@ class Model(Node):
     def __init__(self, **kwargs):
         super().__init__('model', **kwargs)
         self.config = p = declare_parameters(self, PARAMETERS)
+        try:
+            GeneSpace(p['gene_lo'], p['gene_hi'], p['mutable'])
+        except ConfigError as error:
+            raise ParameterError(f'inconsistent gene space for {self.get_name()} (parameters '
+                                 f'gene_lo, gene_hi, mutable):\n  {error}') from error
         try:
             self.learner = Learner(
                 p['gene_lo'], p['gene_hi'], p['mutable'],

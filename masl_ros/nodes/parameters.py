@@ -108,7 +108,7 @@ def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> MappingProxyTy
         except (InvalidParameterValueException, ParameterException) as error:
             problems.append(f'{spec.name}: {error}; allowed: [{spec.minimum}, {spec.maximum}]')
             continue
-        reason = spec.check(value)
+        reason = _no_value(spec) if value is None else spec.check(value)
         if reason:
             problems.append(f'{spec.name}: {reason}')
         values[spec.name] = value
@@ -130,6 +130,12 @@ def declare_parameters(node: Node, specs: Sequence[ParamSpec]) -> MappingProxyTy
     if LOG_LEVEL.name in node._parameter_overrides:
         _set_log_level(node, values[LOG_LEVEL.name])
     return MappingProxyType(values)
+
+
+def _no_value(spec: ParamSpec) -> str:
+    """Say why a parameter given without a value (rcl's type for ``[]``) is refused."""
+    return (f'no value (an empty list has no type in ROS parameters); allowed: '
+            f'{type(spec.default).__name__} like {spec.default!r}')
 
 
 def _names(choices: Sequence[str]) -> str:
