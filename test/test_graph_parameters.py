@@ -1,5 +1,11 @@
 """Parameters as `ros2 param` sees them: list, describe, get and set over the services."""
 
+import os
+import re
+import shlex
+import signal
+import subprocess
+
 from geometry_msgs.msg import WrenchStamped
 import pytest
 from rclpy.logging import LoggingSeverity
@@ -12,7 +18,7 @@ from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.nodes.controller import Controller
-from masl_ros.nodes.graph import InProcessGraph, wait_until
+from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, wait_until
 
 pytestmark = pytest.mark.graph
 
@@ -105,3 +111,40 @@ def test_the_wrench_stream_switched_on_while_running_streams_the_next_attempt(co
     result = call(run_attempt, RunAttempt.Request(sequence=sequence)).result
     assert result.outcome == TrialResult.SUCCESS, result.detail
     assert wrenches.wait_for(5)[0].header.frame_id == 'cell_p/tool0'
+
+
+def readme_command(executable: str) -> list:
+    """Return the README's ``ros2 run masl_ros <executable> ...`` example, split as bash does."""
+    readme = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                          'README.md')
+    with open(readme) as stream:
+        (line,) = re.findall(rf'`(ros2 run masl_ros {executable} [^`]*)`', stream.read())
+    return shlex.split(line)[4:]
+
+
+def test_the_readmes_task_options_command_line_starts_a_cell_with_those_options(
+        ros_domain, tmp_path):
+    arguments = readme_command('controller')
+    assert any(a.startswith('task_options:=') for a in arguments), arguments
+    graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
+    process = subprocess.Popen([graph.executable('controller')] + arguments, env=graph.env,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        for line in process.stdout:
+            if 'ready for task' in line or 'FATAL' in line:
+                break
+        assert "ready for task 'pentagon_puzzle'" in line, line
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.communicate(timeout=30)
+
+
+def test_a_mapping_given_bare_on_the_command_line_exits_2_showing_the_quoted_form(
+        ros_domain, tmp_path):
+    graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
+    done = subprocess.run([graph.executable('controller'), '--ros-args', '-p',
+                           'task_options:={offset_range_m: 0.002}'], env=graph.env,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert 'Traceback' not in done.stderr
+    assert "-p \"task_options:='{offset_range_m: 0.002}'\"" in done.stderr, done.stderr

@@ -8,6 +8,9 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 
 from masl_ros.nodes.parameters import ParameterError
 
+COMMAND_LINE_HINT = ('a -p value is read as YAML and must be a ROS parameter type: give a '
+                     "mapping as a quoted string, e.g. -p \"task_options:='{offset_range_m: "
+                     "0.002}'\"")
 REPEAT_LOG_PERIOD_S = 1.0   # a refusal or a dropped message is logged at most this often
 
 
@@ -19,7 +22,12 @@ def run(node_class, args=None) -> int:
     hosts sets ROS_AUTOMATIC_DISCOVERY_RANGE explicitly.
     """
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as error:   # rclpy's RCLError: rcl refused the command line
+        print(f'[FATAL] the command line was refused by rcl: {error}\n  {COMMAND_LINE_HINT}',
+              file=sys.stderr)
+        return 2
     node = None
     try:
         node = node_class()
