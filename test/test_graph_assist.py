@@ -1,13 +1,13 @@
 """Model assistance over ROS: the driver ranks children through the model, or says why not."""
 
 import signal
-import sqlite3
 
 import pytest
 
 from graph_helpers import Inbox
 from masl_interfaces.msg import GenerationSummary
 from masl_ros.assist import MODEL
+from masl_ros.nodes import faults
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.ga_driver import GaDriver, LATCHED
 from masl_ros.nodes.graph import InProcessGraph, wait_until
@@ -88,26 +88,8 @@ BOUNDARY_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 
 ATTEMPTS_PER_GENERATION = 2 * (3 + 1) * 2
 
 
-def read_store(path, query):
-    with sqlite3.connect(f'file:{path}?mode=ro', uri=True) as db:
-        return db.execute(query).fetchall()
-
-
 def committed_count(path, run_id) -> int:
-    try:
-        return read_store(path, f"SELECT COUNT(*) FROM attempts WHERE run_id = '{run_id}'")[0][0]
-    except sqlite3.OperationalError:   # not created yet
-        return 0
-
-
-def run_record(path, run_id) -> tuple:
-    """The run's plan (genes per trial) and every attempt's outcome, without cells or times."""
-    plan = read_store(path, f"SELECT trial_id, genes_json, origin FROM trials "
-                            f"WHERE run_id = '{run_id}' ORDER BY trial_id")
-    attempts = read_store(path, f"SELECT trial_id, repeat, genes_json, seed, outcome, time_s, "
-                                f"mean_force_n, score FROM attempts WHERE run_id = '{run_id}' "
-                                f"ORDER BY trial_id, repeat")
-    return plan, attempts
+    return len(faults.committed_rows(path, run_id))
 
 
 def test_an_assisted_run_killed_at_each_generation_boundary_resumes_to_the_same_plan(
@@ -128,7 +110,7 @@ def test_an_assisted_run_killed_at_each_generation_boundary_resumes_to_the_same_
     assert reference.returncode == 0, open(processes.log_path('reference')).read()
 
     for boundary in (1, 2):   # after generations 0 and 1: the model plans the next one
-        driver = start_driver(f'driver_{boundary}', 'killed')
+        start_driver(f'driver_{boundary}', 'killed')
         wait_until(lambda: committed_count(path, 'killed') == boundary * ATTEMPTS_PER_GENERATION,
                    240.0, f'generation {boundary - 1} committed', poll_s=0.002)
         processes.stop(f'driver_{boundary}', signal.SIGKILL)
@@ -138,7 +120,7 @@ def test_an_assisted_run_killed_at_each_generation_boundary_resumes_to_the_same_
     wait_until(lambda: resumed.poll() is not None, 240.0, 'the resumed run to end')
     assert resumed.returncode == 0, open(processes.log_path('resumed')).read()
 
-    assert run_record(path, 'killed') == run_record(path, 'uninterrupted')
-    origins = {trial_id: origin for trial_id, _, origin in run_record(path, 'killed')[0]}
+    assert faults.run_record(path, 'killed') == faults.run_record(path, 'uninterrupted')
+    origins = {trial_id: origin for trial_id, _, origin in faults.run_record(path, 'killed')[0]}
     assert {o for t, o in origins.items() if t.startswith(('g1-', 'g2-'))
             and not t.endswith('-m0')} == {MODEL}   # every child after the warm-up

@@ -211,3 +211,11 @@ def test_no_service_callback_takes_the_model_down(in_process, tmp_path):
         assert str(store_path) in answer.message and 'not an SQLite' in answer.message
     assert 'not trained' in call(predict, predict_request(
         random_valve_body_genes(np.random.default_rng(3), 1)), timeout_s=30.0).message
+
+
+def test_a_trained_model_refuses_a_predict_with_no_candidates(model):
+    probe, predict, _ = model
+    train(probe, predict)
+    answer = call(predict, Predict.Request(gene_length=20, genes=[]))
+    assert not answer.success
+    assert answer.message == 'no candidates: genes is empty'

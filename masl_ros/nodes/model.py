@@ -184,6 +184,8 @@ class Model(Node):
 
     def _predict(self, request, response):
         n = request.gene_length
+        if not request.genes:
+            return self._refuse('predict', response, 'no candidates: genes is empty')
         if n == 0 or len(request.genes) % n:
             return self._refuse('predict', response, f'{len(request.genes)} genes do not split '
                                 f'into candidates of gene_length {n}')

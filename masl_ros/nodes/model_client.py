@@ -64,13 +64,16 @@ class ModelClient:
         """
         Send ``request`` and return the answer, sending again every ``RESEND_PERIOD_S``.
 
+        Waits up to the timeout for the service (a model restarting after a crash).
+
         A request sent just after the service was discovered can be lost while the model
         has not yet discovered this client (a driver resumed at a generation boundary
         asks at once); the model's answers are pure, so a repeat is harmless.
         """
-        if not client.service_is_ready():
-            raise RuntimeError(f'{client.srv_name} is not on the graph')
         deadline = time.monotonic() + self.timeout_s
+        if not client.wait_for_service(timeout_sec=self.timeout_s):   # e.g. restarting
+            raise RuntimeError(f'{client.srv_name} is not on the graph after '
+                               f'{self.timeout_s} s')
         while True:
             future = client.call_async(request)
             if self._wait(future, min(RESEND_PERIOD_S, deadline - time.monotonic())):

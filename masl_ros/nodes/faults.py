@@ -1,0 +1,279 @@
+"""
+Fault injection over the installed executables: kill -9 at random points, malformed input, bursts.
+
+Used by ``test/test_fault_injection.py`` (a short campaign, marker ``fault``) and by
+``tools/fault_injection.py`` (the long one, sizes given on the command line). Every check
+reads the trial store itself, read-only: integrity, each key once, no committed row changed,
+and the run compared with an uninterrupted one attempt by attempt.
+"""
+
+from dataclasses import dataclass, field
+import math
+import os
+import signal
+import sqlite3
+import time
+from typing import Callable, Dict, List
+
+import numpy as np
+
+from masl_interfaces.msg import GeneSequence, TrialResult
+from masl_interfaces.srv import GetQuality, Predict, RunAttempt
+from masl_ros.genes import valve_body_reference_genes
+from masl_ros.nodes.graph import ProcessGraph, wait_until
+
+# An assisted valve-body run small enough to repeat: 2 clans x (3 children + parent) x 2
+# repeats x 4 generations = 64 attempts, the model ranking from generation 1 on.
+ASSISTED_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 4, 'seed': 7,
+                'assist': 'model_ranked', 'warmup_generations': 1, 'candidate_pool': 50,
+                'verify_repeats': 0, 'exit_when_done': True, 'attempt_timeout_s': 10.0}
+MODEL = {'min_sequences': 3}
+CELL = 'cell_1'
+# What makes two runs the same run: the plan and every attempt's outcome (not which cell
+# ran it, nor when).
+_PLAN = 'SELECT trial_id, genes_json, origin FROM trials WHERE run_id = ? ORDER BY trial_id'
+_ATTEMPTS = ('SELECT trial_id, repeat, genes_json, seed, outcome, time_s, mean_force_n, '
+             'peak_force_n, score FROM attempts WHERE run_id = ? ORDER BY trial_id, repeat')
+
+
+def read_store(path: str, query: str, *arguments) -> list:
+    """Run ``query`` on the store read-only; [] when it has no file or no schema yet."""
+    try:
+        with sqlite3.connect(f'file:{path}?mode=ro', uri=True) as db:
+            return db.execute(query, arguments).fetchall()
+    except sqlite3.OperationalError:   # no file or no schema yet
+        return []
+
+
+def committed_rows(path: str, run_id: str) -> Dict[tuple, tuple]:
+    """Return every committed attempt row of ``run_id``, all columns, by key."""
+    rows = read_store(path, 'SELECT * FROM attempts WHERE run_id = ?', run_id)
+    return {row[:3]: row for row in rows}
+
+
+def run_record(path: str, run_id: str) -> tuple:
+    """Return ``(plan, attempts)``: what an uninterrupted run must match exactly."""
+    return read_store(path, _PLAN, run_id), read_store(path, _ATTEMPTS, run_id)
+
+
+def store_problems(path: str, run_id: str, before: Dict[tuple, tuple]) -> List[str]:
+    """Say what is wrong with the store: integrity, a key twice, a committed row changed."""
+    problems = []
+    integrity = read_store(path, 'PRAGMA integrity_check')
+    if integrity != [('ok',)]:
+        problems.append(f'integrity_check: {integrity[:3]}')
+    twice = read_store(path, 'SELECT trial_id, repeat, COUNT(*) FROM attempts WHERE '
+                             'run_id = ? GROUP BY trial_id, repeat HAVING COUNT(*) > 1', run_id)
+    if twice:
+        problems.append(f'{len(twice)} keys stored more than once, e.g. {twice[0]}')
+    after = committed_rows(path, run_id)
+    lost = [key for key in before if key not in after]
+    changed = [key for key in before if key in after and after[key] != before[key]]
+    if lost or changed:
+        problems.append(f'{len(lost)} committed rows lost, {len(changed)} changed')
+    return problems
+
+
+@dataclass
+class Campaign:
+    """What a kill campaign did and found."""
+
+    kills: Dict[str, int] = field(default_factory=dict)
+    problems: List[str] = field(default_factory=list)
+    identical: bool = False
+    wall_s: float = 0.0
+
+    @property
+    def n_kills(self) -> int:
+        """Count the kills survived."""
+        return sum(self.kills.values())
+
+
+class AssistedGraph:
+    """One cell, the model and the driver of one assisted run, as separate OS processes."""
+
+    def __init__(self, graph: ProcessGraph, store_path: str):
+        self.graph = graph
+        self.store_path = store_path
+        self.starts = {'driver': self._start_driver, 'model': self._start_model,
+                       CELL: self._start_cell}
+        self.run_id = ''
+
+    def _start_cell(self):
+        return self.graph.start(CELL, 'controller', namespace='/' + CELL)
+
+    def _start_model(self):
+        return self.graph.start('model', 'model',
+                                parameters={**MODEL, 'store_path': self.store_path})
+
+    def _start_driver(self):
+        return self.graph.start('driver', 'ga_driver', parameters={
+            **ASSISTED_RUN, 'run_id': self.run_id, 'store_path': self.store_path})
+
+    def start(self, run_id: str) -> None:
+        """Start whichever of the three is not running, the driver on ``run_id``."""
+        self.run_id = run_id
+        for name, start in self.starts.items():
+            if name not in self.graph.processes:
+                start()
+
+    def run_to_end(self, run_id: str, timeout_s: float = 600.0) -> None:
+        """Run ``run_id`` uninterrupted; raise if the driver does not exit 0."""
+        self.start(run_id)
+        self.wait_for_driver(timeout_s)
+
+    def wait_for_driver(self, timeout_s: float) -> None:
+        driver = self.graph.processes['driver']
+        wait_until(lambda: driver.poll() is not None, timeout_s, f'run {self.run_id} to end')
+        code = self.graph.stop('driver')
+        if code != 0:
+            raise RuntimeError(f'driver of {self.run_id} exited {code}: see '
+                               f'{self.graph.log_path("driver")}')
+
+
+def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, n_kills: int,
+                  rng: np.random.Generator, max_delay_s: float = 4.0,
+                  log: Callable[[str], None] = lambda text: None) -> Campaign:
+    """
+    Run ``run_id``, killing driver, model or cell (-9) ``n_kills`` times in all.
+
+    The victims take turns in a shuffled order, so each is killed about as often; each
+    kill comes after a random delay (uniform up to ``max_delay_s``); the store is
+    checked right after it and the victim restarted. At the end the run is compared with
+    ``reference_id``, the same run done uninterrupted on the same graph.
+    """
+    campaign = Campaign(kills=dict.fromkeys(graph.starts, 0))
+    started = time.monotonic()
+    graph.start(run_id)
+    names = list(graph.starts)
+    victims = [names[j] for _ in range(-(-n_kills // len(names)))
+               for j in rng.permutation(len(names))]   # each node in turn, shuffled
+    for i, victim in enumerate(victims[:n_kills]):
+        time.sleep(rng.uniform(0.2, max_delay_s))
+        driver = graph.graph.processes['driver']
+        if driver.poll() is not None:   # the run ended before this kill
+            break
+        before = committed_rows(graph.store_path, run_id)
+        graph.graph.stop(victim, signal.SIGKILL)
+        campaign.kills[victim] += 1
+        found = store_problems(graph.store_path, run_id, before)
+        campaign.problems += [f'kill {i + 1} ({victim}): {p}' for p in found]
+        log(f'kill {i + 1}/{n_kills}: {victim} at {len(before)} attempts committed'
+            f'{"; " + "; ".join(found) if found else ", store ok"}')
+        graph.starts[victim]()
+    graph.wait_for_driver(600.0)
+    campaign.problems += store_problems(graph.store_path, run_id, {})
+    campaign.identical = (run_record(graph.store_path, run_id)
+                          == run_record(graph.store_path, reference_id))
+    if not campaign.identical:
+        campaign.problems.append(f'run {run_id} differs from the uninterrupted {reference_id}')
+    campaign.wall_s = time.monotonic() - started
+    return campaign
+
+
+# ---- malformed input -------------------------------------------------------------------
+
+N_GENES = 20
+
+
+def _bad_genes(rng: np.random.Generator) -> list:
+    """Return a gene vector that no cell nor model may take, of a random kind."""
+    good = valve_body_reference_genes().ravel()
+    kind = int(rng.integers(7))
+    if kind == 0:
+        return []
+    if kind == 1:
+        return good[:int(rng.integers(1, good.size))].tolist()   # not whole stages
+    bad = good.copy()
+    element = int(rng.integers(bad.size))
+    bad[element] = (math.nan, math.inf, -math.inf, -1e9, 1e12)[kind - 2]
+    return bad.tolist()
+
+
+def malformed_sequences(rng: np.random.Generator, n: int) -> List[GeneSequence]:
+    """Return ``n`` GeneSequence messages each wrong in a random way (genes or task)."""
+    messages = []
+    for i in range(n):
+        msg = GeneSequence(run_id='fuzz', trial_id=f'fuzz-{i}', repeat_index=0,
+                           cell_id=CELL, seed=int(rng.integers(2**32)))
+        if i % 8 == 7:   # good genes, a task this cell does not run
+            msg.genes = valve_body_reference_genes().ravel().tolist()
+            msg.task = 'no_such_task'
+        else:
+            msg.genes = _bad_genes(rng)
+        msg.stage_count = len(msg.genes) // N_GENES
+        messages.append(msg)
+    return messages
+
+
+def malformed_results(rng: np.random.Generator, n: int, run_id: str) -> List[TrialResult]:
+    """Return ``n`` TrialResults for ``run_id`` that the driver and the model must refuse."""
+    messages = []
+    good = valve_body_reference_genes().ravel().tolist()
+    for i in range(n):
+        msg = TrialResult(run_id=run_id, trial_id=f'g{i % 4}-c0-m{i % 3}', repeat_index=0,
+                          cell_id='intruder', task='valve_body', outcome=TrialResult.SUCCESS,
+                          time_s=0.5, mean_force_n=1.0, peak_force_n=2.0, genes=good)
+        kind = i % 5
+        if kind == 0:
+            msg.time_s = math.nan
+        elif kind == 1:
+            msg.mean_force_n = -1.0
+        elif kind == 2:
+            msg.genes = _bad_genes(rng)
+        elif kind == 3:
+            msg.outcome = 200   # no such outcome
+        # kind 4: well formed, from a cell the attempt was never sent to
+        messages.append(msg)
+    return messages
+
+
+def malformed_predicts(rng: np.random.Generator, n: int) -> list:
+    """Return ``n`` Predict requests the model must refuse, each with a reason."""
+    requests = []
+    for i in range(n):
+        kind = i % 4
+        genes = _bad_genes(rng) if kind < 2 else valve_body_reference_genes().ravel().tolist()
+        length = (N_GENES, 0, 7, N_GENES)[kind]
+        request = Predict.Request(gene_length=length, genes=genes)
+        if kind == 3:   # attempts of a run that never come
+            request.run_id, request.min_attempts = 'fuzz', 10**6
+        requests.append(request)
+    return requests
+
+
+def malformed_qualities(rng: np.random.Generator, n: int) -> list:
+    """Return ``n`` GetQuality requests the model must refuse, each with a reason."""
+    requests = []
+    for i in range(n):
+        kind = i % 4
+        request = GetQuality.Request()
+        if kind == 0:
+            request.grid_step = 1e-5   # a grid far beyond max_quality_points
+        elif kind == 1:
+            request.reference_genes = _bad_genes(rng) or [1.0]
+        elif kind == 2:
+            request.grid_step = (math.nan, -0.1, math.inf)[i % 3]
+        else:
+            request.run_id, request.min_attempts = 'fuzz', 10**6
+        requests.append(request)
+    return requests
+
+
+def run_attempt_requests(sequences: List[GeneSequence]) -> list:
+    """Wrap GeneSequences as RunAttempt requests."""
+    return [RunAttempt.Request(sequence=s) for s in sequences]
+
+
+def rss_mib(pid: int) -> float:
+    """Return the resident memory of process ``pid``, MiB (from /proc)."""
+    with open(f'/proc/{pid}/status') as stream:
+        for line in stream:
+            if line.startswith('VmRSS:'):
+                return int(line.split()[1]) / 1024.0
+    raise ValueError(f'no VmRSS for pid {pid}')
+
+
+def alive(process) -> bool:
+    """Tell whether a started process is still running."""
+    return process.poll() is None and os.path.exists(f'/proc/{process.pid}')
