@@ -19,15 +19,21 @@ import numpy as np
 
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import GetQuality, Predict, RunAttempt
+from masl_ros.gene_space import GAConfig
 from masl_ros.genes import valve_body_reference_genes
-from masl_ros.nodes.graph import ProcessGraph, wait_until
+from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.graph import Inbox, ProcessGraph, wait_for_subscriber, wait_until
+from masl_ros.runner import run
+from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
+from masl_ros.studies import valve_body_ga_parameters
 
 # An assisted valve-body run small enough to repeat: 2 clans x (3 children + parent) x 2
 # repeats x 4 generations = 64 attempts, the model ranking from generation 1 on.
 ASSISTED_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 4, 'seed': 7,
                 'assist': 'model_ranked', 'warmup_generations': 1, 'candidate_pool': 50,
                 'verify_repeats': 0, 'exit_when_done': True, 'attempt_timeout_s': 10.0}
-MODEL = {'min_sequences': 3}
+MODEL = {'min_sequences': 3, 'sync_timeout_s': 0.05}   # the store fills what it missed
 CELL = 'cell_1'
 # What makes two runs the same run: the plan and every attempt's outcome (not which cell
 # ran it, nor when).
@@ -54,6 +60,23 @@ def committed_rows(path: str, run_id: str) -> Dict[tuple, tuple]:
 def run_record(path: str, run_id: str) -> tuple:
     """Return ``(plan, attempts)``: what an uninterrupted run must match exactly."""
     return read_store(path, _PLAN, run_id), read_store(path, _ATTEMPTS, run_id)
+
+
+def direct_record(path: str, run_id: str, overrides: dict) -> tuple:
+    """Run an unassisted ga_driver run in-process on one Cell; return its ``run_record``."""
+    study = valve_body_ga_parameters()
+    config = GAConfig(lo=study['lo'], hi=study['hi'], mutable=study['mutable'],
+                      sigma0=study['sigma0'], grandparent=study['grandparent'],
+                      **{k: overrides[k] for k in ('n_clans', 'n_children', 'n_repeats',
+                                                   'n_generations', 'seed')})
+    cell = Cell(task='valve_body')
+    try:
+        with TrialStore(path) as store:
+            run(store, run_id, config, lambda a: cell.run_attempt(a.genes, a.seed),
+                task='valve_body')
+    finally:
+        cell.close()
+    return run_record(path, run_id)
 
 
 def store_problems(path: str, run_id: str, before: Dict[tuple, tuple]) -> List[str]:
@@ -92,9 +115,10 @@ class Campaign:
 class AssistedGraph:
     """One cell, the model and the driver of one assisted run, as separate OS processes."""
 
-    def __init__(self, graph: ProcessGraph, store_path: str):
+    def __init__(self, graph: ProcessGraph, store_path: str, **run_overrides):
         self.graph = graph
         self.store_path = store_path
+        self.run = {**ASSISTED_RUN, **run_overrides}
         self.starts = {'driver': self._start_driver, 'model': self._start_model,
                        CELL: self._start_cell}
         self.run_id = ''
@@ -108,7 +132,7 @@ class AssistedGraph:
 
     def _start_driver(self):
         return self.graph.start('driver', 'ga_driver', parameters={
-            **ASSISTED_RUN, 'run_id': self.run_id, 'store_path': self.store_path})
+            **self.run, 'run_id': self.run_id, 'store_path': self.store_path})
 
     def start(self, run_id: str) -> None:
         """Start whichever of the three is not running, the driver on ``run_id``."""
@@ -138,7 +162,8 @@ def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, n_kills:
     Run ``run_id``, killing driver, model or cell (-9) ``n_kills`` times in all.
 
     The victims take turns in a shuffled order, so each is killed about as often; each
-    kill comes after a random delay (uniform up to ``max_delay_s``); the store is
+    kill comes once the run has committed another attempt, after a random delay (uniform
+    up to ``max_delay_s``); the store is
     checked right after it and the victim restarted. At the end the run is compared with
     ``reference_id``, the same run done uninterrupted on the same graph.
     """
@@ -148,12 +173,17 @@ def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, n_kills:
     names = list(graph.starts)
     victims = [names[j] for _ in range(-(-n_kills // len(names)))
                for j in rng.permutation(len(names))]   # each node in turn, shuffled
+    committed = 0
     for i, victim in enumerate(victims[:n_kills]):
-        time.sleep(rng.uniform(0.2, max_delay_s))
         driver = graph.graph.processes['driver']
+        # A point of the run, not of start-up: one more attempt committed, then a delay.
+        wait_until(lambda: (len(committed_rows(graph.store_path, run_id)) > committed
+                            or driver.poll() is not None), 600.0, f'{run_id} to go on')
+        time.sleep(rng.uniform(0.0, max_delay_s))
         if driver.poll() is not None:   # the run ended before this kill
             break
         before = committed_rows(graph.store_path, run_id)
+        committed = len(before)
         graph.graph.stop(victim, signal.SIGKILL)
         campaign.kills[victim] += 1
         found = store_problems(graph.store_path, run_id, before)
@@ -260,11 +290,6 @@ def malformed_qualities(rng: np.random.Generator, n: int) -> list:
     return requests
 
 
-def run_attempt_requests(sequences: List[GeneSequence]) -> list:
-    """Wrap GeneSequences as RunAttempt requests."""
-    return [RunAttempt.Request(sequence=s) for s in sequences]
-
-
 def rss_mib(pid: int) -> float:
     """Return the resident memory of process ``pid``, MiB (from /proc)."""
     with open(f'/proc/{pid}/status') as stream:
@@ -277,3 +302,90 @@ def rss_mib(pid: int) -> float:
 def alive(process) -> bool:
     """Tell whether a started process is still running."""
     return process.poll() is None and os.path.exists(f'/proc/{process.pid}')
+
+
+class Fuzzer:
+    """
+    A plain node sending malformed input to every topic and service of a graph.
+
+    The graph: the controller in namespace ``CELL``, the model node, a driver on
+    ``/trial_results``. Topic messages go in chunks that the topic's depth (100) holds;
+    service requests ``at_once`` at a time (rclpy's default service queue holds 10): a
+    larger burst loses requests in DDS, which a caller sees as a timeout.
+    """
+
+    def __init__(self, node, timeout_s: float = 60.0):
+        self.node = node
+        self.sequences = node.create_publisher(GeneSequence, f'/{CELL}/gene_sequence',
+                                               TRIAL_QOS)
+        self.results = node.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+        self.clients = {
+            'run_attempt': node.create_client(RunAttempt, f'/{CELL}/run_attempt'),
+            'predict': node.create_client(Predict, '/model/predict'),
+            'get_quality': node.create_client(GetQuality, '/model/get_quality')}
+        self.replies = Inbox(node, TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+        for client in self.clients.values():
+            if not client.wait_for_service(timeout_sec=timeout_s):
+                raise RuntimeError(f'{client.srv_name} is not on the graph')
+        wait_for_subscriber(self.sequences, timeout_s)
+        wait_for_subscriber(self.results, timeout_s)
+
+    def call_all(self, service: str, requests: list, at_once: int = 10,
+                 timeout_s: float = 120.0) -> list:
+        """Send the requests ``at_once`` at a time; return the responses, in order."""
+        responses = []
+        for start in range(0, len(requests), at_once):
+            futures = [self.clients[service].call_async(r)
+                       for r in requests[start:start + at_once]]
+            wait_until(lambda: all(f.done() for f in futures), timeout_s,
+                       f'{len(futures)} answers from {service}', poll_s=0.002)
+            responses += [f.result() for f in futures]
+        return responses
+
+    def fuzz(self, rng: np.random.Generator, run_id: str, n: int) -> tuple:
+        """
+        Send about ``n`` malformed inputs across every topic and service (run_id's results).
+
+        Return ``(n_sent, problems)``: a problem is an input answered as if it were good,
+        or refused without a reason. Results on ``/trial_results`` get no answer: what
+        the store holds afterwards tells whether any counted.
+        """
+        sizes = {'topic': n // 5, 'results': 2 * n // 5, 'run_attempt': n // 10,
+                 'predict': n // 5, 'get_quality': n // 10}
+        problems = []
+        sequences = malformed_sequences(rng, sizes['topic'])
+
+        def is_fuzz(msg):
+            return msg.run_id == 'fuzz'
+        first = len(self.replies.wait_for(0, where=is_fuzz))
+        for start in range(0, len(sequences), 50):   # within the topic's depth of 100
+            for msg in sequences[start:start + 50]:
+                self.sequences.publish(msg)
+            self.replies.wait_for(first + start + len(sequences[start:start + 50]),
+                                  where=is_fuzz)
+        replies = self.replies.wait_for(0, where=is_fuzz)[first:]
+        answers = [a.result for a in self.call_all('run_attempt', [
+            RunAttempt.Request(sequence=s)
+            for s in malformed_sequences(rng, sizes['run_attempt'])], at_once=1)]
+        problems += [f'{m.trial_id}: outcome {m.outcome}, detail {m.detail!r}'
+                     for m in replies + answers
+                     if m.outcome != TrialResult.INVALID_PARAMETERS or not m.detail]
+        for msg in malformed_results(rng, sizes['results'], run_id):
+            self.results.publish(msg)
+        refusals = (self.call_all('predict', malformed_predicts(rng, sizes['predict']))
+                    + self.call_all('get_quality',
+                                    malformed_qualities(rng, sizes['get_quality'])))
+        problems += [f'model: success {r.success}, message {r.message!r}' for r in refusals
+                     if r.success or not r.message]
+        return sum(sizes.values()), problems
+
+    def burst(self, n_predicts: int, n_results: int) -> int:
+        """Send ``n_predicts`` good Predicts and ``n_results`` results at once; return n."""
+        good = valve_body_reference_genes().ravel().tolist()
+        for i in range(n_results):
+            self.results.publish(TrialResult(
+                run_id='burst', trial_id=f'g0-c0-m{i}', cell_id='intruder', task='valve_body',
+                outcome=TrialResult.SUCCESS, time_s=1.0, mean_force_n=2.0, genes=good))
+        self.call_all('predict', [Predict.Request(gene_length=N_GENES, genes=good * 100)
+                                  for _ in range(n_predicts)])
+        return n_predicts + n_results
