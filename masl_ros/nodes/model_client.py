@@ -29,7 +29,7 @@ class ModelClient:
     def __init__(self, node: Node, model_node: str, timeout_s: float, run_id: str,
                  committed: Callable[[], int]):
         self._node = node
-        self._building = SingleThreadedExecutor(context=node.context)   # see _wait
+        self._building = None   # the executor of calls made before the node spins: _wait
         group = ReentrantCallbackGroup()
         self._predict = node.create_client(Predict, model_node + '/predict',
                                            callback_group=group)
@@ -89,12 +89,15 @@ class ModelClient:
 
     def _wait(self, future, timeout_s: float) -> bool:
         """Wait for ``future``; spin the node here if no executor spins it yet."""
-        if self._node.executor not in (None, self._building):
+        if self._node.executor is not None and self._node.executor is not self._building:
             answered = threading.Event()
             future.add_done_callback(lambda _: answered.set())
             return answered.wait(timeout_s)
         # Called while the node is being built (a run resumed at a generation boundary
         # plans its next generation there): no executor spins it yet to take the answer.
+        # Made only then: an executor more on the context is not free at shutdown.
+        if self._building is None:
+            self._building = SingleThreadedExecutor(context=self._node.context)
         self._building.add_node(self._node)
         try:
             self._building.spin_until_future_complete(future, timeout_sec=timeout_s)
