@@ -21,12 +21,11 @@ UNASSISTED_RUN = {'n_clans': 2, 'n_children': 2, 'n_repeats': 2, 'n_generations'
 def test_kill_9_of_driver_model_and_cell_at_random_points_loses_and_changes_nothing(
         processes, tmp_path):
     graph = faults.AssistedGraph(processes, str(tmp_path / 'trials.db'), n_generations=3)
-    graph.run_to_end('uninterrupted')
-    campaign = faults.kill_campaign(graph, 'killed', 'uninterrupted', n_kills=3,
-                                    rng=np.random.default_rng(13), max_delay_s=3.0)
-    assert campaign.problems == []
-    assert campaign.kills == {'driver': 1, 'model': 1, faults.CELL: 1}
-    assert campaign.identical
+    campaigns = faults.kill_runs(graph, 3, np.random.default_rng(13), max_delay_s=2.0)
+    assert [p for c in campaigns for p in c.problems] == []
+    assert all(c.identical for c in campaigns)
+    kills = {name: sum(c.kills[name] for c in campaigns) for name in graph.starts}
+    assert kills == {'driver': 1, 'model': 1, faults.CELL: 1}
 
 
 def test_malformed_input_and_bursts_are_refused_with_reasons_and_leave_the_run_unchanged(

@@ -25,19 +25,6 @@ from masl_ros.nodes.graph import (InProcessGraph, local_ros_environment, Process
                                   reserved_domain, wait_until)
 
 
-def _kills(graph: faults.AssistedGraph, args, rng) -> tuple:
-    graph.run_to_end('reference')
-    campaigns = []
-    while sum(c.n_kills for c in campaigns) < args.kills:
-        left = args.kills - sum(c.n_kills for c in campaigns)
-        run_id = f'killed_{len(campaigns) + 1}'
-        campaigns.append(faults.kill_campaign(graph, run_id, 'reference', left, rng,
-                                              args.max_delay_s, log=print))
-        print(f'{run_id}: {campaigns[-1].kills}, identical {campaigns[-1].identical}, '
-              f'{campaigns[-1].wall_s:.0f} s', flush=True)
-    return campaigns
-
-
 FUZZED_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 3, 'seed': 11,
               'verify_repeats': 0, 'exit_when_done': True}
 
@@ -91,7 +78,10 @@ def main(argv=None) -> int:
         os.environ.update(local_ros_environment(domain))   # this process's node, too
         with ProcessGraph(domain, log_dir=folder) as processes, \
                 InProcessGraph(domain) as local:
-            campaigns = _kills(faults.AssistedGraph(processes, path), args, rng)
+            campaigns = faults.kill_runs(faults.AssistedGraph(processes, path), args.kills,
+                                         rng, args.max_delay_s)
+            for c in campaigns:
+                print(f'{c.kills}, identical {c.identical}, {c.wall_s:.0f} s')
             fuzz = _fuzz(processes, local, folder, args, rng)
     kills = {name: sum(c.kills[name] for c in campaigns) for name in campaigns[0].kills}
     problems = [p for c in campaigns for p in c.problems] + fuzz['store']

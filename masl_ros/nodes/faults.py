@@ -155,26 +155,22 @@ class AssistedGraph:
                                f'{self.graph.log_path("driver")}')
 
 
-def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, n_kills: int,
+def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, victims: List[str],
                   rng: np.random.Generator, max_delay_s: float = 4.0,
-                  log: Callable[[str], None] = lambda text: None) -> Campaign:
+                  log: Callable[[str], None] = print) -> Campaign:
     """
-    Run ``run_id``, killing driver, model or cell (-9) ``n_kills`` times in all.
+    Run ``run_id``, killing (-9) each of ``victims`` in order while it lasts.
 
-    The victims take turns in a shuffled order, so each is killed about as often; each
-    kill comes once the run has committed another attempt, after a random delay (uniform
-    up to ``max_delay_s``); the store is
-    checked right after it and the victim restarted. At the end the run is compared with
-    ``reference_id``, the same run done uninterrupted on the same graph.
+    Each kill comes once the run has committed another attempt, after a random delay
+    (uniform up to ``max_delay_s``); the store is checked right after it and the victim
+    restarted. At the end the run is compared with ``reference_id``, the same run done
+    uninterrupted on the same graph.
     """
     campaign = Campaign(kills=dict.fromkeys(graph.starts, 0))
     started = time.monotonic()
     graph.start(run_id)
-    names = list(graph.starts)
-    victims = [names[j] for _ in range(-(-n_kills // len(names)))
-               for j in rng.permutation(len(names))]   # each node in turn, shuffled
     committed = 0
-    for i, victim in enumerate(victims[:n_kills]):
+    for victim in victims:
         driver = graph.graph.processes['driver']
         # A point of the run, not of start-up: one more attempt committed, then a delay.
         wait_until(lambda: (len(committed_rows(graph.store_path, run_id)) > committed
@@ -187,8 +183,8 @@ def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, n_kills:
         graph.graph.stop(victim, signal.SIGKILL)
         campaign.kills[victim] += 1
         found = store_problems(graph.store_path, run_id, before)
-        campaign.problems += [f'kill {i + 1} ({victim}): {p}' for p in found]
-        log(f'kill {i + 1}/{n_kills}: {victim} at {len(before)} attempts committed'
+        campaign.problems += [f'{run_id}, kill of {victim}: {p}' for p in found]
+        log(f'{run_id}: kill -9 {victim} at {committed} attempts committed'
             f'{"; " + "; ".join(found) if found else ", store ok"}')
         graph.starts[victim]()
     graph.wait_for_driver(600.0)
@@ -199,6 +195,27 @@ def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, n_kills:
         campaign.problems.append(f'run {run_id} differs from the uninterrupted {reference_id}')
     campaign.wall_s = time.monotonic() - started
     return campaign
+
+
+def kill_runs(graph: AssistedGraph, n_kills: int, rng: np.random.Generator,
+              max_delay_s: float = 4.0, log: Callable[[str], None] = print) -> list:
+    """
+    Run the assisted run uninterrupted (``reference``), then again until ``n_kills`` kills.
+
+    The victims take turns in a shuffled order (driver, model, cell), so each is killed
+    about as often; a run that ends first leaves the rest of the turns to the next run.
+    Return the ``Campaign`` of each run.
+    """
+    graph.run_to_end('reference')
+    names = list(graph.starts)
+    victims = [names[j] for _ in range(-(-n_kills // len(names)))
+               for j in rng.permutation(len(names))][:n_kills]
+    campaigns = []
+    while sum(c.n_kills for c in campaigns) < n_kills:
+        done = sum(c.n_kills for c in campaigns)
+        campaigns.append(kill_campaign(graph, f'killed_{len(campaigns) + 1}', 'reference',
+                                       victims[done:], rng, max_delay_s, log))
+    return campaigns
 
 
 # ---- malformed input -------------------------------------------------------------------

@@ -123,7 +123,8 @@ class GaDriver(Node):
                                  f'{p["optimizer"]!r} (docs/search.md); use assist none, or '
                                  f'optimizer clan_ga or cmaes')
         self.model = ModelClient(self, p['model_node'], p['model_timeout_s'], p['run_id'],
-                                 lambda: self.store.count(p['run_id']))
+                                 lambda: self.store.count(p['run_id']),
+                                 wait_for_model=p['assist'] != 'none')
         try:
             self.store = TrialStore(absolute_path(p['store_path']),
                                     on_busy=self.get_logger().warning)

@@ -27,7 +27,7 @@ class ModelClient:
     """
 
     def __init__(self, node: Node, model_node: str, timeout_s: float, run_id: str,
-                 committed: Callable[[], int]):
+                 committed: Callable[[], int], wait_for_model: bool = True):
         self._node = node
         self._building = None   # the executor of calls made before the node spins: _wait
         group = ReentrantCallbackGroup()
@@ -36,6 +36,7 @@ class ModelClient:
         self._quality = node.create_client(GetQuality, model_node + '/get_quality',
                                            callback_group=group)
         self.timeout_s = timeout_s
+        self.service_wait_s = timeout_s if wait_for_model else 0.0
         self.run_id = run_id
         self.committed = committed
 
@@ -64,16 +65,18 @@ class ModelClient:
         """
         Send ``request`` and return the answer, sending again every ``RESEND_PERIOD_S``.
 
-        Waits up to the timeout for the service (a model restarting after a crash).
+        With ``wait_for_model`` (a driver configured with a model) it waits up to the
+        timeout for the service (a model restarting after a crash); else a missing model
+        is an error at once (the verification's optional model candidate).
 
         A request sent just after the service was discovered can be lost while the model
         has not yet discovered this client (a driver resumed at a generation boundary
         asks at once); the model's answers are pure, so a repeat is harmless.
         """
         deadline = time.monotonic() + self.timeout_s
-        if not client.wait_for_service(timeout_sec=self.timeout_s):   # e.g. restarting
+        if not client.wait_for_service(timeout_sec=self.service_wait_s):   # e.g. restarting
             raise RuntimeError(f'{client.srv_name} is not on the graph after '
-                               f'{self.timeout_s} s')
+                               f'{self.service_wait_s} s')
         while True:
             future = client.call_async(request)
             if self._wait(future, min(RESEND_PERIOD_S, deadline - time.monotonic())):
