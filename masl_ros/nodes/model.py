@@ -9,7 +9,8 @@ from rclpy.node import Node
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.ga import AttemptKey, parse_trial_id
-from masl_ros.learner import Learner, NotTrained, REFIT_POLICIES
+from masl_ros.gene_space import ConfigError, GeneSpace
+from masl_ros.learner import Learner, NotTrained, predicted_scores, REFIT_POLICIES
 from masl_ros.model import PerformanceModel
 from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, quality_response
@@ -62,6 +63,11 @@ class Model(Node):
     def __init__(self, **kwargs):
         super().__init__('model', **kwargs)
         self.config = p = declare_parameters(self, PARAMETERS)
+        try:
+            GeneSpace(p['gene_lo'], p['gene_hi'], p['mutable'])
+        except ConfigError as error:
+            raise ParameterError(f'inconsistent gene space for {self.get_name()} (parameters '
+                                 f'gene_lo, gene_hi, mutable):\n  {error}') from error
         try:
             self.learner = Learner(
                 p['gene_lo'], p['gene_hi'], p['mutable'],
@@ -179,6 +185,8 @@ class Model(Node):
 
     def _predict(self, request, response):
         n = request.gene_length
+        if not request.genes:
+            return self._refuse('predict', response, 'no candidates: genes is empty')
         if n == 0 or len(request.genes) % n:
             return self._refuse('predict', response, f'{len(request.genes)} genes do not split '
                                 f'into candidates of gene_length {n}')
@@ -190,13 +198,14 @@ class Model(Node):
                                 f'split the batch')
         try:
             self._catch_up(request)
-            response.scores = self.learner.predict(
-                np.asarray(request.genes).reshape(-1, n), request.run_id,
-                request.min_attempts, self.config['sync_timeout_s']).tolist()
+            fit = self.learner.fit_for(request.run_id, request.min_attempts,
+                                       self.config['sync_timeout_s'])
+            response.scores = predicted_scores(fit.model)(
+                np.asarray(request.genes).reshape(-1, n)).tolist()
         except (NotTrained, ValueError) as error:
             return self._refuse('predict', response, str(error))
-        response.success = True
-        response.n_sequences = self.learner.fit.data.n_sequences
+        response.success = response.trained = True
+        response.n_sequences = fit.data.n_sequences
         response.message = f'{len(response.scores)} candidates predicted'
         return response
 
@@ -214,7 +223,7 @@ class Model(Node):
                                 f'{error} (parameter max_quality_points)')
         except (NotTrained, ValueError) as error:
             return self._refuse('get_quality', response, str(error))
-        response.success = True
+        response.success = response.trained = True
         response.message = quality.sampling
         return quality_response(quality, response)
 

@@ -10,6 +10,8 @@ from rclpy.node import Node
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.nodes.spinning import hidden_node
 
+RESEND_PERIOD_S = 1.0   # a request unanswered this long is sent again (until the timeout)
+
 
 class ModelClient:
     """
@@ -17,20 +19,23 @@ class ModelClient:
 
     Its clients live on a hidden node of their own, spun by an executor of its own in the
     calling thread until the answer is in, so the caller's node needs only the single
-    thread its executor has (nodes/spinning.py). Every
+    thread its executor has (nodes/spinning.py), and a call made before the caller's node
+    spins (a run resumed at a generation boundary plans in its constructor) is answered
+    alike. Every
     request names the run and the attempts committed so far: the model answers from a
     fit on exactly those, which makes assisted runs reproducible. Failures raise; the
     child-selection strategies then fall back to unassisted children and say why.
     """
 
     def __init__(self, node: Node, model_node: str, timeout_s: float, run_id: str,
-                 committed: Callable[[], int]):
+                 committed: Callable[[], int], wait_for_model: bool = True):
         self.node = hidden_node(node, 'model_client')
         self._executor = SingleThreadedExecutor(context=node.context)
         self._executor.add_node(self.node)
         self._predict = self.node.create_client(Predict, model_node + '/predict')
         self._quality = self.node.create_client(GetQuality, model_node + '/get_quality')
         self.timeout_s = timeout_s
+        self.service_wait_s = timeout_s if wait_for_model else 0.0
         self.run_id = run_id
         self.committed = committed
 
@@ -56,13 +61,31 @@ class ModelClient:
             min_attempts=self.committed())).quality
 
     def _call(self, client, request):
-        if not client.service_is_ready():
-            raise RuntimeError(f'{client.srv_name} is not on the graph')
-        future = client.call_async(request)
-        self._executor.spin_until_future_complete(future, timeout_sec=self.timeout_s)
-        if not future.done():
+        """
+        Send ``request`` and return the answer, sending again every ``RESEND_PERIOD_S``.
+
+        With ``wait_for_model`` (a driver configured with a model) it waits up to the
+        timeout for the service (a model restarting after a crash); else a missing model
+        is an error at once (the verification's optional model candidate).
+
+        A request sent just after the service was discovered can be lost while the model
+        has not yet discovered this client (a driver resumed at a generation boundary
+        asks at once); the model's answers are pure, so a repeat is harmless.
+        """
+        deadline = time.monotonic() + self.timeout_s
+        if not client.wait_for_service(timeout_sec=self.service_wait_s):   # e.g. restarting
+            raise RuntimeError(f'{client.srv_name} is not on the graph after '
+                               f'{self.service_wait_s} s')
+        while True:
+            future = client.call_async(request)
+            self._executor.spin_until_future_complete(
+                future, timeout_sec=min(RESEND_PERIOD_S, deadline - time.monotonic()))
+            if future.done():
+                break
             client.remove_pending_request(future)
-            raise TimeoutError(f'{client.srv_name} did not answer within {self.timeout_s} s')
+            if time.monotonic() >= deadline:
+                raise TimeoutError(f'{client.srv_name} did not answer within '
+                                   f'{self.timeout_s} s')
         response = future.result()
         if not response.success:
             raise RuntimeError(response.message)
