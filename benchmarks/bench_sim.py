@@ -13,6 +13,7 @@ this tree, in separate processes, rounds interleaved so that the load hits all a
 import argparse
 import cProfile
 import dataclasses
+import importlib
 import json
 import os
 import platform
@@ -27,14 +28,13 @@ import pybullet
 
 from masl_ros.genes import valve_body_reference_genes
 from masl_ros.sim.cell import Cell, CellSettings
-from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
-from masl_ros.tasks.sun_gear import sun_gear_reference_genes
 
 TASK_OPTIONS = {'offset_range_m': 0.003}
-# task -> (reference genes, options); the sweep runs the valve body, the sun gear its default
-TASKS = {'valve_body': (valve_body_reference_genes, TASK_OPTIONS),
-         'pentagon_puzzle': (pentagon_reference_genes, {}),
-         'sun_gear': (sun_gear_reference_genes, {})}
+# task -> (module, reference genes function, options), imported when measured (--against runs
+# revisions that predate a task); the sweep runs the valve body, the sun gear its default
+TASKS = {'valve_body': ('masl_ros.genes', 'valve_body_reference_genes', TASK_OPTIONS),
+         'pentagon_puzzle': ('masl_ros.tasks.pentagon_puzzle', 'pentagon_reference_genes', {}),
+         'sun_gear': ('masl_ros.tasks.sun_gear', 'sun_gear_reference_genes', {})}
 BEFORE_AFTER = ('valve_body', 'pentagon_puzzle')   # the tasks --against compares
 TREE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Where an attempt's wall time goes: (label, function name in the profile, time measure).
@@ -73,7 +73,8 @@ def print_machine_and_settings(attempts):
 
 def measure(settings, attempts, task='valve_body'):
     """Return (wall s per attempt, real-time factor, physics steps/s, success rate, CPU s)."""
-    reference_genes, options = TASKS[task]
+    module, function, options = TASKS[task]
+    reference_genes = getattr(importlib.import_module(module), function)
     cell = Cell(task=task, settings=settings, **options)
     genes = reference_genes()
     start, start_cpu = time.perf_counter(), time.process_time()
