@@ -429,6 +429,8 @@ def compare(work, task, out, n_seeds, arms, n_jobs=2):
     rows = []
     for budget, study in COMPARISONS[task].items():
         summary = report(work, study, out, n_seeds, arms, n_jobs)
+        if not summary['runs']:   # this budget not run yet
+            continue
         cache = json.load(open(_held_out_path(work, study, n_seeds)))   # report filled it
         by_arm = dict(_runs_by_arm(summary['runs'], arms))
         reference = {r['seed']: r for r in by_arm.get(REFERENCE_ARM, [])}
