@@ -26,6 +26,7 @@ import numpy as np
 
 from masl_ros.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.dataset import group_repeats
+from masl_ros.ga import CHILD
 from masl_ros.gene_space import GAConfig
 from masl_ros.learner import predicted_scores
 from masl_ros.model import PerformanceModel
@@ -281,7 +282,10 @@ def _validation(cache, genes, scoring):
 
 
 def report(work, study, out, n_seeds, arms, n_jobs=2):
-    """Tabulate held-out numbers per arm and seed; write summary.json and a figure."""
+    """Tabulate held-out numbers per arm and seed; write summary.json and a figure.
+
+    Return ``(summary, held-out cache)``.
+    """
     records = []
     for arm in arms:
         for name in sorted(os.listdir(work)):
@@ -327,7 +331,7 @@ def report(work, study, out, n_seeds, arms, n_jobs=2):
     print_tables(summary, arms)
     print_progress(summary, arms)
     plot(summary, arms, os.path.join(out, f'{study}.png'))
-    return summary
+    return summary, cache
 
 
 def generation_table(work, study, out, arms):
@@ -349,7 +353,7 @@ def generation_table(work, study, out, arms):
             with TrialStore(os.path.join(work, f"{r['run_id']}.db")) as store:
                 children = {}
                 for a in store.attempts(r['run_id']):
-                    if a.attempt.trial.role == 'child':
+                    if a.attempt.trial.role == CHILD:
                         time_s = a.result.time_s if a.result.succeeded else t_max
                         children.setdefault(a.attempt.trial.generation, {}).setdefault(
                             a.attempt.trial_id, []).append((time_s, a.result.succeeded))
@@ -428,10 +432,9 @@ def compare(work, task, out, n_seeds, arms, n_jobs=2):
     """Tabulate and plot the held-out answer of every arm at every budget of ``task``."""
     rows = []
     for budget, study in COMPARISONS[task].items():
-        summary = report(work, study, out, n_seeds, arms, n_jobs)
+        summary, cache = report(work, study, out, n_seeds, arms, n_jobs)
         if not summary['runs']:   # this budget not run yet
             continue
-        cache = json.load(open(_held_out_path(work, study, n_seeds)))   # report filled it
         by_arm = dict(_runs_by_arm(summary['runs'], arms))
         reference = {r['seed']: r for r in by_arm.get(REFERENCE_ARM, [])}
         for arm, rs in by_arm.items():
