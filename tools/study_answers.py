@@ -282,7 +282,8 @@ def _validation(cache, genes, scoring):
 
 
 def report(work, study, out, n_seeds, arms, n_jobs=2):
-    """Tabulate held-out numbers per arm and seed; write summary.json and a figure.
+    """
+    Tabulate held-out numbers per arm and seed; write summary.json and a figure.
 
     Return ``(summary, held-out cache)``.
     """
