@@ -32,14 +32,14 @@ from typing import NamedTuple
 import numpy as np
 
 from masl_interfaces.msg import GeneSequence, TrialResult
-from masl_ros.gene_space import GAConfig
-from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
-from masl_ros.runner import run
+from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.runner import run
+from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.tasks.valve_body import valve_body_ga_parameters
 
 SIZES = {'n_clans': 4, 'n_children': 5, 'n_repeats': 2, 'n_generations': 2, 'seed': 1}
 STUDY = valve_body_ga_parameters()

@@ -32,9 +32,9 @@ def main():
 
     import numpy as np
 
-    from masl_ros.dataset import group_repeats
-    from masl_ros.model import from_unit, PerformanceModel
-    from masl_ros.quality import assess_quality
+    from masl_ros.learning.dataset import group_repeats
+    from masl_ros.learning.network import from_unit, PerformanceModel
+    from masl_ros.learning.quality import assess_quality
 
     n_genes, n_samples = 60, 5000
     rng = np.random.default_rng(0)

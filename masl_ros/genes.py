@@ -196,10 +196,3 @@ def stage_genes(primitive, **params):
     for name, value in params.items():
         values[index[name]] = value
     return values
-
-
-def valve_body_reference_genes():
-    """Return a hand-tuned one-stage spiral search for the valve body (the grandparent)."""
-    return stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=10.0,
-                       force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.003,
-                       radius_m=0.006, speed_m_s=0.02, turns=6.0)

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from masl_ros.assist import ModelRanked, QualityGated, Unassisted
-from masl_ros.ga import ClanGA
-from masl_ros.gene_space import GAConfig, GeneSpace
+from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
+from masl_ros.search.ga import ClanGA
+from masl_ros.search.gene_space import GAConfig, GeneSpace
 from masl_ros.trial import AttemptResult, Outcome
 
 SPACE = GeneSpace(lo=[-1.0, -1.0, 0.0], hi=[1.0, 1.0, 1.0], mutable=[True, True, False])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from masl_ros.dataset import group_repeats
+from masl_ros.learning.dataset import group_repeats
 
 GENES = np.array([[1.0, 2.0], [3.0, 4.0], [1.0, 2.0], [5.0, 6.0], [3.0, 4.0], [1.0, 2.0]])
 PERFORMANCE = np.array([1.0, 2.0, 3.0, 4.0, 6.0, 5.0])

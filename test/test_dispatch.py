@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import pytest
 
-from masl_ros.dispatch import Dispatcher, ResultStatus
+from masl_ros.search.dispatch import Dispatcher, ResultStatus
 
 
 @dataclass(frozen=True)

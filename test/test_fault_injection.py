@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from masl_interfaces.srv import Predict
-from masl_ros.genes import valve_body_reference_genes
 from masl_ros.nodes import faults
 from masl_ros.nodes.graph import wait_until
+from masl_ros.tasks.valve_body import valve_body_reference_genes
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics, pytest.mark.fault]
 

@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from masl_ros.ga import attempt_seed, AttemptKey, ClanGA, parse_trial_id, trial_id_of
-from masl_ros.gene_space import GAConfig
-from masl_ros.trial import AttemptResult, Outcome
+from masl_ros.search.ga import ClanGA
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.trial import (attempt_seed, AttemptKey, AttemptResult, Outcome, parse_trial_id,
+                            trial_id_of)
 
 TARGET = np.array([0.3, -0.2, 0.0])
 

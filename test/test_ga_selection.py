@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from synthetic_objectives import cliff, T_MAX_S, true_expected_time_s
 
-from masl_ros.ga import ClanGA, natural_score_sd
-from masl_ros.gene_space import ConfigError, GAConfig
-from masl_ros.runner import new_ga, run
-from masl_ros.store import TrialStore
+from masl_ros.search.ga import ClanGA, natural_score_sd
+from masl_ros.search.gene_space import ConfigError, GAConfig
+from masl_ros.search.runner import new_ga, run
+from masl_ros.search.store import TrialStore
 from masl_ros.trial import AttemptResult, Outcome
 
 

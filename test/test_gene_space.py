@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from masl_ros.gene_space import ConfigError, GAConfig, GeneSpace
+from masl_ros.search.gene_space import ConfigError, GAConfig, GeneSpace
 
 
 def valid(**overrides):

@@ -6,12 +6,12 @@ import pytest
 
 from graph_helpers import Inbox
 from masl_interfaces.msg import GenerationSummary
-from masl_ros.assist import MODEL
 from masl_ros.nodes import faults
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.ga_driver import GaDriver, LATCHED
 from masl_ros.nodes.graph import InProcessGraph, wait_until
 from masl_ros.nodes.model import Model
+from masl_ros.search.assist import MODEL
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 

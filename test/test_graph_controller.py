@@ -8,10 +8,12 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
-from masl_ros.genes import STAGE_LENGTH, valve_body_reference_genes
-from masl_ros.nodes.controller import Controller, RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.genes import STAGE_LENGTH
+from masl_ros.nodes.controller import Controller
+from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
 from masl_ros.tasks.sun_gear import sun_gear_reference_genes
+from masl_ros.tasks.valve_body import valve_body_reference_genes
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 RELIABLE = ReliabilityPolicy.RELIABLE

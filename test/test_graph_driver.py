@@ -15,18 +15,18 @@ from std_msgs.msg import Float64MultiArray
 
 from graph_helpers import Inbox, wait_for_subscriber
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
-from masl_ros.dispatch import ResultStatus
-from masl_ros.gene_space import GAConfig
-from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
-from masl_ros.nodes.ga_driver import GaDriver, LATCHED
+from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import local_ros_environment, ProcessGraph, wait_until
 from masl_ros.nodes.parameters import ParameterError
-from masl_ros.runner import resume_ga, run
+from masl_ros.nodes.topics import LATCHED, RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.search.dispatch import ResultStatus
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.runner import resume_ga, run
+from masl_ros.search.store import TrialStore
+from masl_ros.search.verification import VerifySettings
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.tasks.valve_body import valve_body_ga_parameters
 from masl_ros.trial import AttemptResult, Outcome
-from masl_ros.verification import VerifySettings
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 

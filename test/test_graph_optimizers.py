@@ -9,10 +9,10 @@ from test_graph_driver import committed, ga_config, small_run, TASK
 from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import wait_until
 from masl_ros.nodes.parameters import ParameterError
-from masl_ros.runner import run
+from masl_ros.search.runner import run
+from masl_ros.search.store import TrialStore
+from masl_ros.search.verification import VerifySettings
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.verification import VerifySettings
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 

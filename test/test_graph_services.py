@@ -10,14 +10,13 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
-from masl_ros.ga import Attempt, Trial
-from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import synthetic_results
 from masl_ros.nodes.graph import wait_until
 from masl_ros.nodes.model import Model
-from masl_ros.store import TrialStore
-from masl_ros.studies import random_valve_body_genes, valve_body_ga_parameters
-from masl_ros.trial import AttemptResult, Outcome
+from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.search.store import TrialStore
+from masl_ros.tasks.valve_body import random_valve_body_genes, valve_body_ga_parameters
+from masl_ros.trial import Attempt, AttemptResult, Outcome, Trial
 
 pytestmark = pytest.mark.graph
 

@@ -5,12 +5,11 @@ import threading
 import numpy as np
 import pytest
 
-from masl_ros import learner as learner_module
-from masl_ros.ga import AttemptKey
-from masl_ros.learner import (EVERY_GENERATION, EVERY_N_SEQUENCES, Learner, NotTrained)
-from masl_ros.model import PerformanceModel
-from masl_ros.scoring import Scoring
-from masl_ros.trial import AttemptResult, Outcome
+from masl_ros.learning import learner as learner_module
+from masl_ros.learning.learner import EVERY_GENERATION, EVERY_N_SEQUENCES, Learner, NotTrained
+from masl_ros.learning.network import PerformanceModel
+from masl_ros.search.scoring import Scoring
+from masl_ros.trial import AttemptKey, AttemptResult, Outcome
 
 LO = np.array([1.0, 0.0, 0.5, 2.0])
 HI = np.array([1.0, 10.0, 1.5, 6.0])  # element 0 is constant

@@ -7,7 +7,7 @@ import pytest
 from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 
-from masl_ros.model import from_unit, PerformanceModel, to_unit
+from masl_ros.learning.network import from_unit, PerformanceModel, to_unit
 
 LO = np.array([0.0, -1.0, 5.0, 100.0])
 HI = np.array([10.0, 1.0, 5.0, 300.0])  # element 2 is constant

@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 from synthetic_objectives import bowl, bowl_true_time_s, cliff, true_expected_time_s
 
-from masl_ros.assist import MODEL, ModelRanked, QualityGated
-from masl_ros.ga import ClanGA
-from masl_ros.gene_space import ConfigError, GAConfig, OPTIMIZERS
-from masl_ros.optimizers import assist_applies, CMAESearch, RandomSearch, TPESearch
-from masl_ros.runner import new_ga, run, run_config
-from masl_ros.store import TrialStore
-from masl_ros.verification import VerifySettings
+from masl_ros.search.assist import MODEL, ModelRanked, QualityGated
+from masl_ros.search.ga import ClanGA
+from masl_ros.search.gene_space import ConfigError, GAConfig, OPTIMIZERS
+from masl_ros.search.optimizers import assist_applies, CMAESearch, RandomSearch, TPESearch
+from masl_ros.search.runner import new_ga, run, run_config
+from masl_ros.search.store import TrialStore
+from masl_ros.search.verification import VerifySettings
 
 OTHERS = ('random', 'tpe', 'cmaes')
 GRANDPARENT = [0.2, 0.8, 0.5]
@@ -229,7 +229,7 @@ def test_optimizer_options_are_checked(overrides, words):
 
 
 def test_a_resume_with_another_optimizer_is_refused(tmp_path):
-    from masl_ros.store import RunConfigMismatch
+    from masl_ros.search.store import RunConfigMismatch
     with TrialStore(tmp_path / 'trials.db', synchronous='NORMAL') as store:
         run(store, 'r', bowl_config('clan_ga', n_generations=1), bowl)
         with pytest.raises(RunConfigMismatch, match='optimizer'):

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from masl_ros import quality
-from masl_ros.dataset import group_repeats, TrainingSet
-from masl_ros.model import from_unit, PerformanceModel, to_unit
+from masl_ros.learning import quality
+from masl_ros.learning.dataset import group_repeats, TrainingSet
+from masl_ros.learning.network import from_unit, PerformanceModel, to_unit
 
 SIGMA = 0.5  # trial scatter of the analytic tasks
 LO = np.array([0.0, 0.0, 0.0, 1.0])

@@ -6,12 +6,12 @@ import sqlite3
 import numpy as np
 import pytest
 
-from masl_ros.assist import ModelRanked
-from masl_ros.dispatch import ResultStatus
-from masl_ros.gene_space import GAConfig
-from masl_ros.plots import best_clan_time_s, plot_learning_curves, save_learning_curve
-from masl_ros.runner import Driver, run
-from masl_ros.store import RunConfigMismatch, TrialStore
+from masl_ros.search.assist import ModelRanked
+from masl_ros.search.dispatch import ResultStatus
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.plots import best_clan_time_s, plot_learning_curves, save_learning_curve
+from masl_ros.search.runner import Driver, run
+from masl_ros.search.store import RunConfigMismatch, TrialStore
 from masl_ros.trial import AttemptResult, Outcome
 
 TARGET = np.array([0.4, -0.3])

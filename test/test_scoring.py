@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from masl_ros.scoring import Scoring
+from masl_ros.search.scoring import Scoring
 from masl_ros.trial import AttemptResult, Outcome
 
 

@@ -8,8 +8,8 @@ import pytest
 from graph_helpers import wait_for_subscriber
 from masl_interfaces.msg import GeneSequence
 from masl_ros.genes import Primitive, stage_genes
-from masl_ros.nodes.controller import TRIAL_QOS
 from masl_ros.nodes.graph import wait_until
+from masl_ros.nodes.topics import TRIAL_QOS
 
 pytestmark = [pytest.mark.graph]
 

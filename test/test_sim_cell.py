@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from masl_ros.genes import Primitive, stage_genes, valve_body_reference_genes
+from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.cell import Cell, CellState
+from masl_ros.tasks.valve_body import valve_body_reference_genes
 from masl_ros.trial import Outcome
 
 

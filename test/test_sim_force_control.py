@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from masl_ros.genes import Primitive, stage_genes, valve_body_reference_genes
+from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.cell import Cell, CellSettings
 from masl_ros.sim.force_control import ForceControlSettings
+from masl_ros.tasks.valve_body import valve_body_reference_genes
 from masl_ros.trial import Outcome
 
 SETTLED_AFTER_S = 0.8

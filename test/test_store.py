@@ -11,10 +11,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from masl_ros.ga import Attempt, ClanGA, Trial
-from masl_ros.gene_space import GAConfig
-from masl_ros.store import RunConfigMismatch, TrialStore
-from masl_ros.trial import AttemptResult, Outcome
+from masl_ros.search.ga import ClanGA
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.store import RunConfigMismatch, TrialStore
+from masl_ros.trial import Attempt, AttemptResult, Outcome, Trial
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = GAConfig(lo=[0.0, -1.0], hi=[1.0, 1.0], mutable=[True, True], sigma0=[0.1, 0.2],
@@ -141,9 +141,9 @@ def test_pandas_reads_the_attempts_table(store):
 
 WRITER = textwrap.dedent("""
     import sys
-    from masl_ros.ga import ClanGA
-    from masl_ros.gene_space import GAConfig
-    from masl_ros.store import TrialStore
+    from masl_ros.search.ga import ClanGA
+    from masl_ros.search.gene_space import GAConfig
+    from masl_ros.search.store import TrialStore
     from masl_ros.trial import AttemptResult, Outcome
     config = GAConfig(lo=[0.0], hi=[1.0], mutable=[True], sigma0=[0.1], grandparent=[0.5],
                       n_clans=4, n_children=10, n_repeats=5, n_generations=1)

@@ -10,9 +10,8 @@ import time
 
 import pytest
 
-from masl_ros.ga import Attempt, Trial
-from masl_ros.store import _SCHEMA, APPLICATION_ID, SCHEMA_VERSION, StoreError, TrialStore
-from masl_ros.trial import AttemptResult, Outcome
+from masl_ros.search.store import _SCHEMA, APPLICATION_ID, SCHEMA_VERSION, StoreError, TrialStore
+from masl_ros.trial import Attempt, AttemptResult, Outcome, Trial
 
 RESULT = AttemptResult(Outcome.SUCCESS, time_s=1.25, mean_force_n=4.5)
 

@@ -5,8 +5,8 @@ import sys
 
 import pytest
 
-from masl_ros.lease import Holder, this_process
-from masl_ros.store import LeaseHeld, TrialStore
+from masl_ros.search.lease import Holder, this_process
+from masl_ros.search.store import LeaseHeld, TrialStore
 
 
 @pytest.fixture
@@ -81,8 +81,8 @@ def test_of_two_processes_taking_a_free_lease_together_exactly_one_gets_it(tmp_p
     TrialStore(path).close()
     script = (
         'import sys, time\n'
-        'from masl_ros.lease import this_process\n'
-        'from masl_ros.store import LeaseHeld, TrialStore\n'
+        'from masl_ros.search.lease import this_process\n'
+        'from masl_ros.search.store import LeaseHeld, TrialStore\n'
         'with TrialStore(sys.argv[1]) as store:\n'
         '    time.sleep(float(sys.argv[2]) - time.time())\n'
         '    try:\n'

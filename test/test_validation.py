@@ -3,17 +3,16 @@
 import numpy as np
 import pytest
 
-from masl_ros.ga import ClanGA
-from masl_ros.gene_space import GAConfig
-from masl_ros.genes import valve_body_reference_genes
-from masl_ros.runner import run
-from masl_ros.scoring import Scoring
+from masl_ros.search.ga import ClanGA
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.runner import run
+from masl_ros.search.scoring import Scoring
+from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.studies.held_out import (held_out_seeds, paired_difference, run_sequences, summarize,
+                                       validate)
+from masl_ros.tasks.valve_body import valve_body_ga_parameters, valve_body_reference_genes
 from masl_ros.trial import AttemptResult, Outcome
-from masl_ros.validation import (held_out_seeds, paired_difference, run_sequences, summarize,
-                                 validate)
 
 SCORING = Scoring(beta=1.0, t_max_s=10.0, f_max_n=50.0)
 RADIUS = 6

@@ -4,15 +4,15 @@ import numpy as np
 import pytest
 from synthetic_objectives import cliff, true_expected_time_s
 
-from masl_ros.ga import attempt_seed
-from masl_ros.gene_space import GAConfig
-from masl_ros.runner import Driver, run
-from masl_ros.scoring import Scoring
-from masl_ros.store import RunConfigMismatch, TrialStore
-from masl_ros.trial import AttemptResult, Outcome
-from masl_ros.validation import held_out_seeds
-from masl_ros.verification import (candidate_set, GRANDPARENT, judge, MODEL_BEST,
-                                   PREVIOUS_ANSWER, verification_seed, VERIFY, VerifySettings)
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.runner import Driver, run
+from masl_ros.search.scoring import Scoring
+from masl_ros.search.store import RunConfigMismatch, TrialStore
+from masl_ros.search.verification import (candidate_set, GRANDPARENT, judge, MODEL_BEST,
+                                          PREVIOUS_ANSWER, verification_seed, VERIFY,
+                                          VerifySettings)
+from masl_ros.studies.held_out import held_out_seeds
+from masl_ros.trial import attempt_seed, AttemptResult, Outcome
 
 CLIFF = GAConfig(lo=[0.0], hi=[1.0], mutable=[True], sigma0=[0.15], grandparent=[0.2],
                  n_clans=4, n_children=10, n_repeats=3, n_generations=6, seed=0)
@@ -188,7 +188,7 @@ def test_verification_settings_are_checked(values, words):
 
 def test_a_failed_verification_attempt_counts_as_t_max():
     scoring = Scoring(1.0, 10.0, 50.0)
-    from masl_ros.verification import Verification
+    from masl_ros.search.verification import Verification
     v = Verification('r', 0, 0, VerifySettings(repeats=2), scoring, labels=[GRANDPARENT],
                      genes=[np.array([0.2])])
     a, b = v.pending_attempts()

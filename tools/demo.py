@@ -20,7 +20,7 @@ from masl_interfaces.msg import GenerationSummary
 from masl_interfaces.srv import GetQuality
 from masl_ros.nodes.ga_driver import LATCHED
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
-from masl_ros.store import TrialStore
+from masl_ros.search.store import TrialStore
 
 
 def main(argv=None) -> int:

@@ -1,11 +1,11 @@
 """
 Issue 8's study: the answer a run delivers, measured on held-out start offsets, per arm.
 
-Each run is the in-process core (``masl_ros.runner.run`` on one ``Cell``; assisted arms fit
+Each run is the in-process core (``masl_ros.search.runner.run`` on one ``Cell``; assisted arms fit
 the paper's MLP in process on the run's committed attempts, as the model node does for a
 run-pinned request), resumable from its own trial store. After the run, the answer at each
 verification point and the GA's own best are measured on the held-out bank
-(``masl_ros.validation``, failure = t_max) with the paired difference to the grandparent.
+(``masl_ros.studies.held_out``, failure = t_max) with the paired difference to the grandparent.
 
     .venv/bin/python tools/study_answers.py run --study valve_body --arms paper robust \
         --seeds 1 2 3 4 5 --work /tmp/answers --jobs 2
@@ -24,18 +24,18 @@ import time
 
 import numpy as np
 
-from masl_ros.assist import ModelRanked, QualityGated, Unassisted
-from masl_ros.dataset import group_repeats
-from masl_ros.ga import CHILD
-from masl_ros.gene_space import GAConfig
-from masl_ros.learner import predicted_scores
-from masl_ros.model import PerformanceModel
-from masl_ros.quality import assess_quality
-from masl_ros.runner import run
+from masl_ros.learning.dataset import group_repeats
+from masl_ros.learning.learner import predicted_scores
+from masl_ros.learning.network import PerformanceModel
+from masl_ros.learning.quality import assess_quality
+from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.runner import run
+from masl_ros.search.store import TrialStore
+from masl_ros.search.verification import VerifySettings
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.validation import held_out_seeds, paired_difference, summarize
-from masl_ros.verification import VerifySettings
+from masl_ros.studies.held_out import held_out_seeds, paired_difference, summarize
+from masl_ros.trial import CHILD
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from run_study_direct import ga_config, study_parameters  # noqa: E402,I100,I201,I202
 

@@ -21,7 +21,7 @@ clan per generation), every clan's summary and selection note, the model's GetQu
 answer at the end and the last /diagnostics values; ``<out>/<arm>_seed<S>.csv`` holds every
 attempt. Then every run's final parents (the GA's best clan's is its final best genes) and
 the grandparent are validated on the held-out bank ``held_out_seeds(--held-out, --root)``
-(``masl_ros.validation``, one in-process ``Cell``). ``--report`` skips the runs and
+(``masl_ros.studies.held_out``, one in-process ``Cell``). ``--report`` skips the runs and
 (re)computes the validation, ``<out>/summary.json`` and the PNG from the run files.
 """
 
@@ -39,13 +39,13 @@ import numpy as np
 import yaml
 
 from masl_interfaces.srv import GetQuality
-from masl_ros.assist import ModelRanked, QualityGated, Unassisted
-from masl_ros.gene_space import GAConfig
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
-from masl_ros.plots import best_clan_time_s, plot_learning_curves
-from masl_ros.runner import resume_ga
-from masl_ros.store import TrialStore
-from masl_ros.validation import held_out_seeds, paired_difference, run_sequences, validate
+from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.plots import best_clan_time_s, plot_learning_curves
+from masl_ros.search.runner import resume_ga
+from masl_ros.search.store import TrialStore
+from masl_ros.studies.held_out import held_out_seeds, paired_difference, run_sequences, validate
 
 ARMS = {'unassisted': 'valve_body_reduced', 'model_ranked': 'valve_body_assisted',
         'quality_gated': 'valve_body_quality_gated'}
@@ -228,7 +228,7 @@ def validate_held_out(out: str, work_dir: str, n_seeds: int, root: int) -> None:
     """
     Validate every run's final parents and the grandparent on the held-out bank ``root``.
 
-    Each run is replayed read-only from its store in ``work_dir`` (``masl_ros.validation``);
+    Each run is replayed read-only from its store in ``work_dir`` (``masl_ros.studies.held_out``);
     the grandparent, the same in every run, is validated once into
     ``<out>/grandparent_held_out.json``; each run file gets ``held_out`` (every clan's final
     parent, the GA's best clan, and paired differences to the grandparent). The cell runs

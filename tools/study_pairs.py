@@ -27,17 +27,18 @@ from matplotlib.figure import Figure
 import matplotlib.image
 import numpy as np
 
-from masl_ros.dataset import group_repeats
-from masl_ros.gene_space import GAConfig
-from masl_ros.genes import Primitive, stage_bounds, valve_body_reference_genes
-from masl_ros.model import from_unit, PerformanceModel
-from masl_ros.plots import best_clan_time_s, plot_learning_curves
-from masl_ros.quality import assess_quality, grid_axis
-from masl_ros.runner import run
-from masl_ros.scoring import Scoring
+from masl_ros.genes import Primitive, stage_bounds
+from masl_ros.learning.dataset import group_repeats
+from masl_ros.learning.network import from_unit, PerformanceModel
+from masl_ros.learning.quality import assess_quality, grid_axis
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.plots import best_clan_time_s, plot_learning_curves
+from masl_ros.search.runner import run
+from masl_ros.search.scoring import Scoring
+from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.studies import VALVE_BODY_EVOLVED, VALVE_BODY_SIGMA0
+from masl_ros.tasks.valve_body import (VALVE_BODY_EVOLVED, valve_body_reference_genes,
+                                       VALVE_BODY_SIGMA0)
 
 PAIRS = {'speed_vs_radius': ('speed_m_s', 'radius_m'),
          'speed_vs_turns': ('speed_m_s', 'turns'),

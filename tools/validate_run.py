@@ -3,7 +3,7 @@ Validate stored GA runs on held-out start offsets: grandparent vs each clan's fi
 
 Reads each run's config from the trial store, replays it (read only) to find each clan's
 current parent, runs the grandparent and those parents on the same ``--seeds`` held-out
-seeds (``masl_ros.validation.held_out_seeds``) on one in-process ``Cell``, and prints a
+seeds (``masl_ros.studies.held_out.held_out_seeds``) on one in-process ``Cell``, and prints a
 markdown table per run; for several runs also one row per run across them. ``--json``
 also writes the numbers (per-seed times included).
 
@@ -17,9 +17,9 @@ import sys
 import numpy as np
 
 from masl_ros.genes import LAYOUT, Primitive, STAGE_LENGTH
+from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.validation import held_out_seeds, paired_difference, run_sequences, validate
+from masl_ros.studies.held_out import held_out_seeds, paired_difference, run_sequences, validate
 
 HEADER = ('| genes | GA estimate (s) | held-out expected time (s) | minus grandparent (s) '
           '| success | outcomes | mean force (N) | mean score | evolved genes |\n'

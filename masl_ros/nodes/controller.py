@@ -7,7 +7,7 @@ import time
 
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
+from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 
 from masl_interfaces.msg import GeneSequence, TrialResult
@@ -16,12 +16,12 @@ from masl_ros.nodes.convert import genes_of, request_problem, result_msg, task_o
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import declare_parameters, ParameterError, ParamSpec
 from masl_ros.nodes.spinning import SideNode
+from masl_ros.nodes.topics import (GENE_SEQUENCE, JOINT_STATES, RESULTS_TOPIC, RUN_ATTEMPT,
+                                   TRIAL_QOS, WRENCH)
 from masl_ros.sim.cell import AttemptStopped, Cell
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
 
-RESULTS_TOPIC = '/trial_results'
-TRIAL_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 
 PARAMETERS = (
     ParamSpec('cell_id', '', 'Name reported with results of requests that name no cell; '
@@ -66,9 +66,9 @@ class Controller(Node):
             raise ParameterError(f'cannot build the {self.config["task"]} cell: '
                                  f'task_options: {error}') from error
         self._results = self.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
-        self._wrench = self.create_publisher(WrenchStamped, 'wrench', qos_profile_sensor_data)
-        self._joints = self.create_publisher(JointState, 'joint_states', qos_profile_sensor_data)
-        self.create_subscription(GeneSequence, 'gene_sequence', self._on_sequence, TRIAL_QOS)
+        self._wrench = self.create_publisher(WrenchStamped, WRENCH, qos_profile_sensor_data)
+        self._joints = self.create_publisher(JointState, JOINT_STATES, qos_profile_sensor_data)
+        self.create_subscription(GeneSequence, GENE_SEQUENCE, self._on_sequence, TRIAL_QOS)
         self._attempts = queue.Queue(maxsize=self.config['max_queued_attempts'])
         self._stopping = threading.Event()
         self._last_stream_s = float('-inf')
@@ -77,7 +77,7 @@ class Controller(Node):
         # The service waits for the robot thread: on a node and executor thread of its own,
         # so topics and parameters keep flowing (nodes/spinning.py).
         self._side = SideNode(self, 'services')
-        self._side.node.create_service(RunAttempt, 'run_attempt', self._on_run_attempt)
+        self._side.node.create_service(RunAttempt, RUN_ATTEMPT, self._on_run_attempt)
         self.get_logger().info(
             f'cell {self.cell_id!r} ready for task {self.config["task"]!r}')
 

@@ -86,7 +86,7 @@ def sequence_msg(attempt, task: str, cell_id: str, stamp) -> GeneSequence:
 
 def summary_msg(run_id: str, summary, generations: int, attempts_done: int,
                 attempts_total: int, stamp) -> GenerationSummary:
-    """Return the message of one completed generation (``masl_ros.ga.GenerationSummary``)."""
+    """Return the message of one completed generation (``search.ga.GenerationSummary``)."""
     msg = GenerationSummary(run_id=run_id, generation=summary.generation,
                             generations=generations, attempts_done=attempts_done,
                             attempts_total=attempts_total)
@@ -108,7 +108,7 @@ QUALITY_FIELDS = ('n_samples', 'n_sequences', 'fit_error', 'natural_variance', '
 
 
 def quality_response(quality, response):
-    """Copy every component of a ``masl_ros.quality.ModelQuality`` into a GetQuality answer."""
+    """Copy every component of a ``learning.quality.ModelQuality`` into a GetQuality answer."""
     for name in QUALITY_FIELDS:
         setattr(response, name, getattr(quality, name))
     response.mutable_axes = list(quality.mutable_axes)

@@ -19,14 +19,14 @@ import numpy as np
 
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import GetQuality, Predict, RunAttempt
-from masl_ros.gene_space import GAConfig
-from masl_ros.genes import valve_body_reference_genes
-from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.graph import Inbox, ProcessGraph, wait_for_subscriber, wait_until
-from masl_ros.runner import run
+from masl_ros.nodes.topics import (GENE_SEQUENCE, GET_QUALITY, in_namespace, PREDICT,
+                                   RESULTS_TOPIC, RUN_ATTEMPT, TRIAL_QOS)
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.runner import run
+from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.store import TrialStore
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.tasks.valve_body import valve_body_ga_parameters, valve_body_reference_genes
 
 # An assisted valve-body run small enough to repeat: 2 clans x (3 children + parent) x 2
 # repeats x 4 generations = 64 attempts, the model ranking from generation 1 on.
@@ -333,13 +333,13 @@ class Fuzzer:
 
     def __init__(self, node, timeout_s: float = 60.0):
         self.node = node
-        self.sequences = node.create_publisher(GeneSequence, f'/{CELL}/gene_sequence',
+        self.sequences = node.create_publisher(GeneSequence, in_namespace(CELL, GENE_SEQUENCE),
                                                TRIAL_QOS)
         self.results = node.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
         self.clients = {
-            'run_attempt': node.create_client(RunAttempt, f'/{CELL}/run_attempt'),
-            'predict': node.create_client(Predict, '/model/predict'),
-            'get_quality': node.create_client(GetQuality, '/model/get_quality')}
+            'run_attempt': node.create_client(RunAttempt, in_namespace(CELL, RUN_ATTEMPT)),
+            'predict': node.create_client(Predict, in_namespace('model', PREDICT)),
+            'get_quality': node.create_client(GetQuality, in_namespace('model', GET_QUALITY))}
         self.replies = Inbox(node, TrialResult, RESULTS_TOPIC, TRIAL_QOS)
         for client in self.clients.values():
             if not client.wait_for_service(timeout_sec=timeout_s):

@@ -5,30 +5,29 @@ import time
 
 import numpy as np
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import Float64MultiArray
 
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
-from masl_ros.assist import ModelRanked, QualityGated, Unassisted
-from masl_ros.dispatch import ResultStatus
-from masl_ros.ga import AttemptKey
-from masl_ros.gene_space import CLAN_GA, ConfigError, GAConfig, OPTIMIZERS, SELECTIONS
-from masl_ros.lease import this_process
-from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
-from masl_ros.optimizers import assist_applies
-from masl_ros.plots import save_learning_curve
-from masl_ros.runner import Driver
-from masl_ros.store import LeaseHeld, RunConfigMismatch, StoreError, TrialStore
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.nodes.topics import (BEST_GENES, GENE_SEQUENCE, GENERATION_SUMMARY, in_namespace,
+                                   LATCHED, RESULTS_TOPIC, TRIAL_QOS)
+from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
+from masl_ros.search.dispatch import ResultStatus
+from masl_ros.search.gene_space import CLAN_GA, ConfigError, GAConfig, OPTIMIZERS, SELECTIONS
+from masl_ros.search.lease import this_process
+from masl_ros.search.optimizers import assist_applies
+from masl_ros.search.plots import save_learning_curve
+from masl_ros.search.runner import Driver
+from masl_ros.search.store import LeaseHeld, RunConfigMismatch, StoreError, TrialStore
+from masl_ros.search.verification import VerifySettings
 from masl_ros.tasks import task_names
-from masl_ros.verification import VerifySettings
+from masl_ros.tasks.valve_body import valve_body_ga_parameters
+from masl_ros.trial import AttemptKey
 
-LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 AUTO = 'auto'
 _STUDY = valve_body_ga_parameters()
 
@@ -143,8 +142,8 @@ class GaDriver(Node):
             raise
         self._cell_topics = {}
         self._started = time.monotonic()
-        self._summaries = self.create_publisher(GenerationSummary, 'generation_summary', LATCHED)
-        self._best = self.create_publisher(Float64MultiArray, 'best_genes', LATCHED)
+        self._summaries = self.create_publisher(GenerationSummary, GENERATION_SUMMARY, LATCHED)
+        self._best = self.create_publisher(Float64MultiArray, BEST_GENES, LATCHED)
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
         self.create_timer(p['dispatch_period_s'], self._dispatch)
         self.create_timer(10.0, self._log_progress)
@@ -254,7 +253,7 @@ class GaDriver(Node):
         for namespace in cells:
             cell_id = namespace.strip('/')
             if cell_id not in self._cell_topics:
-                topic = '/' + cell_id + '/gene_sequence' if cell_id else '/gene_sequence'
+                topic = in_namespace(cell_id, GENE_SEQUENCE)
                 self._cell_topics[cell_id] = self.create_publisher(GeneSequence, topic,
                                                                    TRIAL_QOS)
         known = self.driver.dispatcher.cells

@@ -8,21 +8,22 @@ from rclpy.node import Node
 
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
-from masl_ros.ga import AttemptKey, parse_trial_id
-from masl_ros.gene_space import ConfigError, GeneSpace
-from masl_ros.learner import Learner, NotTrained, predicted_scores, REFIT_POLICIES
-from masl_ros.model import PerformanceModel
-from masl_ros.nodes.controller import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.learning.learner import Learner, NotTrained, predicted_scores, REFIT_POLICIES
+from masl_ros.learning.network import PerformanceModel
+from masl_ros.learning.quality import SurfaceTooLarge
 from masl_ros.nodes.convert import attempt_of, quality_response
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
 from masl_ros.nodes.spinning import SideNode
-from masl_ros.quality import SurfaceTooLarge
-from masl_ros.scoring import Scoring
-from masl_ros.store import StoreError, TrialStore
-from masl_ros.studies import valve_body_ga_parameters
+from masl_ros.nodes.topics import (DIAGNOSTICS, GET_QUALITY, in_namespace, PREDICT, RESULTS_TOPIC,
+                                   TRIAL_QOS)
+from masl_ros.search.gene_space import ConfigError, GeneSpace
+from masl_ros.search.scoring import Scoring
+from masl_ros.search.store import StoreError, TrialStore
 from masl_ros.tasks import task_names
+from masl_ros.tasks.valve_body import valve_body_ga_parameters
+from masl_ros.trial import AttemptKey, parse_trial_id
 
 _STUDY = valve_body_ga_parameters()
 
@@ -90,9 +91,10 @@ class Model(Node):
         # node and executor thread of their own (nodes/spinning.py), named as this node's.
         self._side = SideNode(self, 'services')
         name = self.get_fully_qualified_name()
-        self._side.node.create_service(Predict, name + '/predict', self._on_predict)
-        self._side.node.create_service(GetQuality, name + '/get_quality', self._on_quality)
-        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._side.node.create_service(Predict, in_namespace(name, PREDICT), self._on_predict)
+        self._side.node.create_service(GetQuality, in_namespace(name, GET_QUALITY),
+                                       self._on_quality)
+        self._diagnostics = self.create_publisher(DiagnosticArray, DIAGNOSTICS, 10)
         self.create_timer(p['diagnostics_period_s'], self._publish_diagnostics)
         self._trainer = threading.Thread(target=self._train_loop, name='trainer', daemon=True)
         self._trainer.start()

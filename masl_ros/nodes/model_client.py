@@ -9,6 +9,7 @@ from rclpy.node import Node
 
 from masl_interfaces.srv import GetQuality, Predict
 from masl_ros.nodes.spinning import hidden_node
+from masl_ros.nodes.topics import GET_QUALITY, in_namespace, PREDICT
 
 RESEND_PERIOD_S = 1.0   # a request unanswered this long is sent again (until the timeout)
 
@@ -32,8 +33,8 @@ class ModelClient:
         self.node = hidden_node(node, 'model_client')
         self._executor = SingleThreadedExecutor(context=node.context)
         self._executor.add_node(self.node)
-        self._predict = self.node.create_client(Predict, model_node + '/predict')
-        self._quality = self.node.create_client(GetQuality, model_node + '/get_quality')
+        self._predict = self.node.create_client(Predict, in_namespace(model_node, PREDICT))
+        self._quality = self.node.create_client(GetQuality, in_namespace(model_node, GET_QUALITY))
         self.timeout_s = timeout_s
         self.service_wait_s = timeout_s if wait_for_model else 0.0
         self.run_id = run_id

@@ -1,4 +1,4 @@
-"""Assembly tasks as plug-ins of the simulated cell."""
+"""Assembly tasks as plug-ins of the simulated cell, with their fixtures and reference genes."""
 
 from masl_ros.tasks import pentagon_puzzle  # noqa: F401  (registers the task)
 from masl_ros.tasks import sun_gear  # noqa: F401  (registers the task)

@@ -6,10 +6,10 @@ import numpy as np
 import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
-from masl_ros.sim.box_walls import polygon_hole_boxes, static_boxes
-from masl_ros.sim.fixtures import static_body
-from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task,
-                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task, soft_contacts,
+                                 tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.box_walls import polygon_hole_boxes, static_boxes
+from masl_ros.tasks.fixtures import static_body
 
 SIDES = 5
 SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry

@@ -6,9 +6,9 @@ import numpy as np
 import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
-from masl_ros.sim.box_walls import Box, polygon_hole_boxes, static_boxes
-from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task,
-                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task, soft_contacts,
+                                 tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.box_walls import Box, polygon_hole_boxes, static_boxes
 
 SUN_TEETH = 31                 # the paper's sun gear
 PLANET_TEETH = 15              # a hub and 15 teeth: pybullet's 16 shapes of one compound

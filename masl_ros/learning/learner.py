@@ -7,10 +7,10 @@ from typing import Callable, NamedTuple, Optional
 
 import numpy as np
 
-from masl_ros.dataset import group_repeats, TrainingSet
-from masl_ros.model import check_genes, PerformanceModel
-from masl_ros.quality import assess_quality, ModelQuality
-from masl_ros.scoring import clip_scores, Scoring
+from masl_ros.learning.dataset import group_repeats, TrainingSet
+from masl_ros.learning.network import check_genes, PerformanceModel
+from masl_ros.learning.quality import assess_quality, ModelQuality
+from masl_ros.search.scoring import clip_scores, Scoring
 from masl_ros.trial import AttemptResult
 
 EVERY_N_SEQUENCES = 'every_n_sequences'

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pybullet
 
-from masl_ros.sim.fixtures import static_body
+from masl_ros.tasks.fixtures import static_body
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from masl_ros.scoring import score_problems, Scoring
+from masl_ros.search.scoring import score_problems, Scoring
 
 
 PAPER = 'paper'     # this generation's R-attempt means (the paper's protocol)
@@ -14,10 +14,10 @@ LCB = 'lcb'         # pooled, ranked by mean - z * SE
 RACING = 'racing'   # pooled, adaptive repeats: members clearly behind stop early
 SELECTIONS = (PAPER, POOLED, LCB, RACING)
 
-CLAN_GA = 'clan_ga'       # the paper's clan GA (masl_ros.ga, masl_ros.racing)
-RANDOM_SEARCH = 'random'  # uniform random search (masl_ros.optimizers.random_search)
-TPE = 'tpe'               # Optuna's TPESampler (masl_ros.optimizers.tpe)
-CMAES = 'cmaes'           # the cmaes library's CMA, one per clan (masl_ros.optimizers.cmaes)
+CLAN_GA = 'clan_ga'       # the paper's clan GA (masl_ros.search.ga, masl_ros.search.racing)
+RANDOM_SEARCH = 'random'  # uniform random search (masl_ros.search.optimizers.random_search)
+TPE = 'tpe'               # Optuna's TPESampler (masl_ros.search.optimizers.tpe)
+CMAES = 'cmaes'           # the cmaes library's CMA, one per clan (search.optimizers.cma_es)
 OPTIMIZERS = (CLAN_GA, RANDOM_SEARCH, TPE, CMAES)
 
 
@@ -123,11 +123,11 @@ class GAConfig:
     parent keep every attempt it had as parent (and as the child that took over) and
     compares their mean; ``'lcb'`` pools too and compares lower confidence bounds, mean
     score minus ``lcb_z`` standard errors; ``'racing'`` pools and spends the clan's
-    ``(K + 1) R`` attempts adaptively (``masl_ros.racing``; docs/genes.md).
+    ``(K + 1) R`` attempts adaptively (``masl_ros.search.racing``; docs/genes.md).
 
     ``optimizer`` is what proposes the candidates (``OPTIMIZERS``; docs/search.md): the clan
     GA, or random search, Optuna's TPE or CMA-ES over the same gene space, repeats and
-    budget (``masl_ros.optimizers``). ``selection`` other than the paper's, ``lcb_z``,
+    budget (``masl_ros.search.optimizers``). ``selection`` other than the paper's, ``lcb_z``,
     ``lambda_s`` and ``lambda_f`` are the clan GA's; CMA-ES needs ``n_children >= 2``.
     """
 

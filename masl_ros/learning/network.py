@@ -83,7 +83,7 @@ class PerformanceModel(RegressorMixin, BaseEstimator):
     target to [-1, 1] by its training range; predictions are mapped back to
     the target's units. The target is whatever the caller trains on (the GA
     score, seconds, ...), typically per-sequence means from
-    :func:`masl_ros.dataset.group_repeats`.
+    :func:`masl_ros.learning.dataset.group_repeats`.
 
     ``max_epochs`` is the paper's 5000 training epochs; for the default
     ``lbfgs`` solver it caps full-batch iterations, for ``adam``/``sgd`` it

@@ -25,9 +25,9 @@ actually run. The draws do not depend on the model, so a resumed run draws alike
 import cmaes
 import numpy as np
 
-from masl_ros.ga import ClanSummary
-from masl_ros.gene_space import CMAES
-from masl_ros.optimizers.base import BatchOptimizer, derived_seed
+from masl_ros.search.ga import ClanSummary
+from masl_ros.search.gene_space import CMAES
+from masl_ros.search.optimizers.base import BatchOptimizer, derived_seed
 
 CMA_KEY = 6
 MEAN = 'mean'

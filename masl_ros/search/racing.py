@@ -16,8 +16,8 @@ import math
 
 import numpy as np
 
-from masl_ros.ga import _MemberAttempts, Attempt, attempt_seed, ClanGA, ClanSummary, \
-    GenerationSummary, parse_trial_id
+from masl_ros.search.ga import _MemberAttempts, ClanGA, ClanSummary, GenerationSummary
+from masl_ros.trial import Attempt, attempt_seed, parse_trial_id
 
 
 class RacingGA(ClanGA):

@@ -18,9 +18,9 @@ No model assistance: TPE is sequential and ranks its own candidates (its l(x)/g(
 import optuna
 from optuna.distributions import FloatDistribution
 
-from masl_ros.assist import RANDOM
-from masl_ros.gene_space import TPE
-from masl_ros.optimizers.base import BestSoFar, derived_seed
+from masl_ros.search.assist import RANDOM
+from masl_ros.search.gene_space import TPE
+from masl_ros.search.optimizers.base import BestSoFar, derived_seed
 
 TPE_KEY = 5
 

@@ -3,7 +3,7 @@ Held-out validation: gene sequences re-run on a fixed bank of start offsets the 
 
 The bank's seeds come from ``numpy.random.SeedSequence(root, spawn_key=(HELD_OUT_KEY, i))``;
 the GA draws its clans from spawn keys ``(0, ...)`` and its attempt seeds from ``(1, ...)``
-(``masl_ros.ga``), so no held-out seed is a GA seed by construction.
+(``masl_ros.search.ga``), so no held-out seed is a GA seed by construction.
 """
 
 from dataclasses import dataclass
@@ -11,11 +11,11 @@ import math
 
 import numpy as np
 
-from masl_ros.assist import Unassisted
-from masl_ros.gene_space import GAConfig
-from masl_ros.runner import new_ga
+from masl_ros.search.assist import Unassisted
+from masl_ros.search.gene_space import GAConfig
+from masl_ros.search.runner import new_ga
+from masl_ros.search.verification import is_verification_id
 from masl_ros.trial import Outcome
-from masl_ros.verification import is_verification_id
 
 HELD_OUT_KEY = 2
 _UINT32_END = 2 ** 32

@@ -17,9 +17,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from masl_ros.ga import Attempt, AttemptKey, Trial
-from masl_ros.lease import Holder, is_dead
-from masl_ros.trial import AttemptResult, Outcome
+from masl_ros.search.lease import Holder, is_dead
+from masl_ros.trial import Attempt, AttemptKey, AttemptResult, Outcome, Trial
 
 SCHEMA_VERSION = 1
 # PRAGMA application_id of every masl trial store: 'MASL' in ASCII. A file with another
@@ -283,7 +282,7 @@ class TrialStore:
     corrupt or non-SQLite file raises StoreError and is left as it was. A write that
     finds the store locked by another process (SQLite waits ``timeout_s`` itself) is
     retried with backoff for up to ``busy_timeout_s``, each retry reported through
-    ``on_busy(message)`` (default: the ``masl_ros.store`` logger); past that bound it
+    ``on_busy(message)`` (default: the ``masl_ros.search.store`` logger); past that bound it
     raises StoreError and nothing of that write is kept in the file.
     """
 

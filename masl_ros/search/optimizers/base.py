@@ -13,9 +13,9 @@ stored results in key order rebuilds the sampler's state exactly (docs/search.md
 
 import numpy as np
 
-from masl_ros.assist import MODEL, Unassisted
-from masl_ros.ga import _MemberAttempts, ClanGA, ClanSummary, GenerationSummary, Trial, \
-    trial_id_of
+from masl_ros.search.assist import MODEL, Unassisted
+from masl_ros.search.ga import _MemberAttempts, ClanGA, ClanSummary, GenerationSummary
+from masl_ros.trial import Trial, trial_id_of
 
 
 def derived_seed(run_seed: int, *key) -> int:

@@ -13,13 +13,13 @@ import time
 
 import numpy as np
 
-from masl_ros.assist import Unassisted
-from masl_ros.dispatch import Dispatcher, ResultStatus
-from masl_ros.ga import ClanGA
-from masl_ros.optimizers import new_optimizer
-from masl_ros.store import StoreError
-from masl_ros.verification import (candidate_set, is_verification_id, MODEL_BEST,
-                                   parse_verification_id, PREVIOUS_ANSWER, Verification)
+from masl_ros.search.assist import Unassisted
+from masl_ros.search.dispatch import Dispatcher, ResultStatus
+from masl_ros.search.ga import ClanGA
+from masl_ros.search.optimizers import new_optimizer
+from masl_ros.search.store import StoreError
+from masl_ros.search.verification import (candidate_set, is_verification_id, MODEL_BEST,
+                                          parse_verification_id, PREVIOUS_ANSWER, Verification)
 
 
 def new_ga(config, run_id: str, strategy=None, planned=None) -> ClanGA:
@@ -109,7 +109,7 @@ class Driver:
     when it completes a generation the next one's plan is committed and queued.
 
     With ``verify`` (a ``VerifySettings``) the run verifies its candidates at the
-    settings' points (``masl_ros.verification``) and ``answer`` is the last verdict's.
+    settings' points (``masl_ros.search.verification``) and ``answer`` is the last verdict's.
     ``predict_scores(genes) -> scores`` (the model), when given, adds the model's best
     predicted logged sequence to each verification set; with ``rank_by_model`` it also
     ranks the verified candidates (the model as a denoiser).

@@ -79,7 +79,7 @@ class ChildStrategy(abc.ABC):
         """
         Return how many extra candidates an optimizer draws for the model in ``generation``.
 
-        For optimizers that draw candidates themselves (``masl_ros.optimizers``): it
+        For optimizers that draw candidates themselves (``masl_ros.search.optimizers``): it
         depends on the generation only, never on the model, so a resumed run draws alike.
         """
         return 0

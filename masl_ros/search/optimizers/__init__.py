@@ -2,17 +2,17 @@
 The optimizers that can drive a run, all behind the clan GA's ask/tell interface.
 
 ``new_optimizer(config, run_id, strategy, planned)`` returns the one ``config.optimizer``
-names: the clan GA (``masl_ros.ga``, or its racing variant), random search, Optuna's TPE
+names: the clan GA (``masl_ros.search.ga``, or its racing variant), random search, Optuna's TPE
 or CMA-ES (docs/search.md, "Other optimizers").
 """
 
-from masl_ros.ga import ClanGA
-from masl_ros.gene_space import CLAN_GA, CMAES, OPTIMIZERS, RACING, RANDOM_SEARCH, TPE
-from masl_ros.optimizers.base import BatchOptimizer
-from masl_ros.optimizers.cma_es import CMAESearch
-from masl_ros.optimizers.random_search import RandomSearch
-from masl_ros.optimizers.tpe import TPESearch
-from masl_ros.racing import RacingGA
+from masl_ros.search.ga import ClanGA
+from masl_ros.search.gene_space import CLAN_GA, CMAES, OPTIMIZERS, RACING, RANDOM_SEARCH, TPE
+from masl_ros.search.optimizers.base import BatchOptimizer
+from masl_ros.search.optimizers.cma_es import CMAESearch
+from masl_ros.search.optimizers.random_search import RandomSearch
+from masl_ros.search.optimizers.tpe import TPESearch
+from masl_ros.search.racing import RacingGA
 
 __all__ = ['assist_applies', 'BatchOptimizer', 'CMAESearch', 'new_optimizer', 'OPTIMIZERS',
            'RandomSearch', 'TPESearch']

@@ -14,8 +14,8 @@ import numbers
 
 import numpy as np
 
-from masl_ros.dataset import TrainingSet
-from masl_ros.model import check_bounds, check_genes, from_unit
+from masl_ros.learning.dataset import TrainingSet
+from masl_ros.learning.network import check_bounds, check_genes, from_unit
 
 DEFAULT_GRID_STEP = 0.1
 DEFAULT_HALF_WIDTH = 1
@@ -211,7 +211,7 @@ def assess_quality(predict, samples: TrainingSet, lo, hi, mutable, reference,
     Compute Eqs. (4)-(11) for a model ``predict(genes) -> performance``.
 
     ``samples`` are the training sequences with their per-sequence mean and
-    standard deviation (from :func:`masl_ros.dataset.group_repeats`);
+    standard deviation (from :func:`masl_ros.learning.dataset.group_repeats`);
     ``mutable`` is a boolean mask or index list of the gene elements the
     surface spans; ``reference`` (e.g. the current best parent) supplies
     every other gene. A surface of more than ``max_surface_points`` points raises

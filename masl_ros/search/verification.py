@@ -5,7 +5,7 @@ At a verification point (after a GA generation) every candidate — the grandpar
 clan's parent and, when a model is up, the model's best predicted sequence — runs
 ``repeats`` attempts on the same offsets, drawn from the run seed with spawn key
 ``(VERIFY_KEY, generation, repeat)``: disjoint from the GA's keys ``(0, ...)`` and
-``(1, ...)`` and from the held-out bank's ``(2, ...)`` (``masl_ros.validation``).
+``(1, ...)`` and from the held-out bank's ``(2, ...)`` (``masl_ros.studies.held_out``).
 
 The answer is the candidate with the best verified mean Eq. (3) score, if it beats the
 grandparent by a paired one-sided t-test at ``alpha`` (Bonferroni-corrected for the
@@ -21,7 +21,7 @@ import re
 import numpy as np
 from scipy import stats
 
-from masl_ros.ga import Attempt, AttemptKey, Trial
+from masl_ros.trial import Attempt, AttemptKey, Trial
 
 VERIFY_KEY = 3
 VERIFY = 'verify'

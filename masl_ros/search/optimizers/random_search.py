@@ -10,9 +10,9 @@ baseline.
 
 import numpy as np
 
-from masl_ros.assist import RANDOM
-from masl_ros.gene_space import RANDOM_SEARCH
-from masl_ros.optimizers.base import BestSoFar
+from masl_ros.search.assist import RANDOM
+from masl_ros.search.gene_space import RANDOM_SEARCH
+from masl_ros.search.optimizers.base import BestSoFar
 
 RANDOM_KEY = 4
 

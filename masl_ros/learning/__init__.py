@@ -1,0 +1,1 @@
+"""The model learned from every attempt: training samples, the network, its quality (Eqs. 4-11)."""

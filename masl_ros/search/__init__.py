@@ -1,0 +1,1 @@
+"""The search for better genes: gene space, scoring, the clan GA and other optimizers, the run."""
