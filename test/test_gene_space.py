@@ -99,6 +99,14 @@ def test_unknown_keys_in_a_dict_are_refused():
         GAConfig.from_dict(dict(valid(), n_clan=3))
 
 
+def test_ga_driver_parameters_build_the_same_config_with_the_bounds_renamed():
+    values = valid(n_clans=3)
+    parameters = {key: value for key, value in values.items() if key not in ('lo', 'hi')}
+    parameters.update(gene_lo=values['lo'], gene_hi=values['hi'], run_id='node only',
+                      assist='none')
+    assert GAConfig.from_parameters(parameters).to_dict() == GAConfig(**values).to_dict()
+
+
 def test_gene_space_refuses_inverted_bounds():
     with pytest.raises(ConfigError, match='lo 2.0 > hi 1.0'):
         GeneSpace(lo=[2.0], hi=[1.0], mutable=[True])

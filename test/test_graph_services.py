@@ -10,8 +10,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import TrialResult
 from masl_interfaces.srv import GetQuality, Predict
-from masl_ros.nodes.convert import synthetic_results
-from masl_ros.nodes.graph import wait_until
+from masl_ros.nodes.graph import synthetic_results, wait_until
 from masl_ros.nodes.model import Model
 from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.search.store import TrialStore

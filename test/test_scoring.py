@@ -47,6 +47,13 @@ def test_successful_attempt_with_non_finite_time_is_refused():
         scoring.score(success(float('nan')))
 
 
+@pytest.mark.parametrize('outcome', [Outcome.TIMEOUT, Outcome.FORCE_LIMIT, Outcome.ERROR])
+def test_a_failure_counts_as_t_max_in_expected_times(outcome):
+    scoring = Scoring(beta=1.0, t_max_s=10.0, f_max_n=50.0)
+    assert scoring.counted_time_s(AttemptResult(outcome, time_s=3.0)) == 10.0
+    assert scoring.counted_time_s(success(3.0)) == 3.0
+
+
 def test_bad_parameters_are_all_named():
     with pytest.raises(ValueError) as error:
         Scoring(beta=1.5, t_max_s=0.0, f_max_n=float('inf'))

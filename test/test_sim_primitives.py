@@ -3,9 +3,10 @@
 import math
 
 import numpy as np
+import pytest
 
 from masl_ros.genes import Primitive, stage_genes, validate_genes
-from masl_ros.sim.primitives import pattern_for
+from masl_ros.sim.primitives import pattern_for, PATTERNS, SearchPattern
 
 DT_S = 1.0 / 120.0
 
@@ -50,3 +51,22 @@ def test_linear_move_goes_its_distance_along_the_normalised_direction_and_rotate
     offsets = _run(genes)
     np.testing.assert_allclose(offsets[-1], [0.006, 0.0, -0.008, 0.3], atol=1e-12)
     assert math.isclose(len(offsets) * DT_S, 1.0, abs_tol=2 * DT_S)
+
+
+def test_every_primitive_of_the_gene_layout_has_a_search_pattern():
+    assert set(PATTERNS) == set(Primitive)
+    assert all(issubclass(pattern, SearchPattern) for pattern in PATTERNS.values())
+
+
+def test_a_pattern_without_advance_or_exhausted_cannot_be_built():
+    class HalfDone(SearchPattern):
+        presses = False
+
+        def __init__(self, params):
+            pass
+
+        def advance(self, dt_s):
+            return np.zeros(4)
+
+    with pytest.raises(TypeError, match='exhausted'):
+        HalfDone({})

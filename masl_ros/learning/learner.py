@@ -7,6 +7,7 @@ from typing import Callable, NamedTuple, Optional
 
 import numpy as np
 
+from masl_ros.checks import check_count
 from masl_ros.learning.dataset import group_repeats, TrainingSet
 from masl_ros.learning.network import check_genes, PerformanceModel
 from masl_ros.learning.quality import assess_quality, ModelQuality
@@ -61,8 +62,7 @@ class Learner:
         if refit_policy not in REFIT_POLICIES:
             raise ValueError(f'refit_policy {refit_policy!r} is not one of {REFIT_POLICIES}')
         for name, value in (('refit_every', refit_every), ('min_sequences', min_sequences)):
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f'{name} must be an integer >= 1, got {value!r}')
+            check_count(name, value, 1)
         self.lo = np.asarray(lo, dtype=float)
         self.hi = np.asarray(hi, dtype=float)
         self.mutable = np.asarray(mutable, dtype=bool)

@@ -48,6 +48,12 @@ class ModelQuality:
     sampling: str
 
 
+# The components of Eqs. (4)-(11) in equation order, and the counts behind them.
+EQUATION_FIELDS = ('fit_error', 'natural_variance', 'fitness', 'potential_improvement',
+                   'horizontal_score', 'smoothness_error', 'frequency_score', 'quality')
+COUNT_FIELDS = ('n_samples', 'n_sequences')
+
+
 def fit_error(predicted, mean):
     """Eq. (4): RMS of the model's predictions minus the sequences' mean performance."""
     predicted, mean = np.asarray(predicted, dtype=float), np.asarray(mean, dtype=float)

@@ -5,6 +5,7 @@ import yaml
 
 from masl_interfaces.msg import ClanSummary, GenerationSummary, GeneSequence, TrialResult
 from masl_ros.genes import stage_timeouts_s
+from masl_ros.learning.quality import COUNT_FIELDS, EQUATION_FIELDS
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
 
@@ -102,9 +103,7 @@ def summary_msg(run_id: str, summary, generations: int, attempts_done: int,
 
 
 # ModelQuality fields that GetQuality.Response carries under the same name.
-QUALITY_FIELDS = ('n_samples', 'n_sequences', 'fit_error', 'natural_variance', 'fitness',
-                  'potential_improvement', 'horizontal_score', 'smoothness_error',
-                  'frequency_score', 'quality', 'sampling')
+QUALITY_FIELDS = COUNT_FIELDS + EQUATION_FIELDS + ('sampling',)
 
 
 def quality_response(quality, response):
@@ -124,18 +123,3 @@ def task_options(text: str) -> dict:
     if not isinstance(options, dict):
         raise ValueError(f'task_options {text!r} is not a mapping like "{{name: value}}"')
     return options
-
-
-def synthetic_results(rng: np.random.Generator, genes: np.ndarray, repeats: int,
-                      run_id: str, task: str) -> list:
-    """
-    Return successful TrialResults for ``repeats`` attempts of each sequence (rows).
-
-    Times uniform in [1, 8] s and forces in [2, 20] N: data to train a model node on in
-    tests and benchmarks, without running a cell.
-    """
-    return [TrialResult(run_id=run_id, trial_id=f'synthetic-{index}', repeat_index=repeat,
-                        stage_count=len(row) // 20, task=task, outcome=TrialResult.SUCCESS,
-                        time_s=float(rng.uniform(1.0, 8.0)),
-                        mean_force_n=float(rng.uniform(2.0, 20.0)), genes=row.tolist())
-            for index, row in enumerate(genes) for repeat in range(repeats)]

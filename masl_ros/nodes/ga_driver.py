@@ -13,6 +13,7 @@ from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
+from masl_ros.nodes.shared_parameters import GENE_SPACE, SCORING
 from masl_ros.nodes.topics import (BEST_GENES, GENE_SEQUENCE, GENERATION_SUMMARY, in_namespace,
                                    LATCHED, RESULTS_TOPIC, TRIAL_QOS)
 from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
@@ -39,9 +40,7 @@ PARAMETERS = (
     ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).',
               choices=task_names()),
     ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
-    ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower bound of every gene element.'),
-    ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper bound of every gene element.'),
-    ParamSpec('mutable', _STUDY['mutable'].tolist(), 'Which gene elements evolve.'),
+    *GENE_SPACE,
     ParamSpec('sigma0', _STUDY['sigma0'].tolist(), 'Initial mutation spread, Eq. (1).'),
     ParamSpec('grandparent', _STUDY['grandparent'].tolist(), 'Sequence that seeds the clans.'),
     ParamSpec('n_clans', 4, 'Independent clans.', minimum=1, maximum=1000),
@@ -50,9 +49,7 @@ PARAMETERS = (
     ParamSpec('n_generations', 20, 'Generations to run.', minimum=1, maximum=100000),
     ParamSpec('lambda_s', 1.0, 'Sigma rate when a child takes over, Eq. (2).', 0.0, 10.0),
     ParamSpec('lambda_f', 0.85, 'Sigma rate when the parent stays, Eq. (2).', 0.0, 10.0),
-    ParamSpec('beta', 1.0, 'Weight of time against force in the score, Eq. (3).', 0.0, 1.0),
-    ParamSpec('t_max_s', 10.0, 'Time that scores 0, Eq. (3), s.', 1e-3, 1e4),
-    ParamSpec('f_max_n', 50.0, 'Mean force that scores 0, Eq. (3), N.', 1e-3, 1e4),
+    *SCORING,
     ParamSpec('seed', 0, 'Seed of every random draw of the run.', minimum=0, maximum=2**31 - 1),
     ParamSpec('optimizer', CLAN_GA, 'What proposes the candidates, over the same genes, '
               'repeats, budget and verification: the clan GA, uniform random search, '
@@ -99,12 +96,6 @@ PARAMETERS = (
 )
 
 
-# Parameters that are GAConfig fields of the same name (the bounds are gene_lo, gene_hi).
-GA_PARAMETERS = ('mutable', 'sigma0', 'grandparent', 'n_clans', 'n_children', 'n_repeats',
-                 'n_generations', 'lambda_s', 'lambda_f', 'beta', 't_max_s', 'f_max_n', 'seed',
-                 'common_offsets', 'selection', 'lcb_z', 'optimizer')
-
-
 class GaDriver(Node):
     """Feeds the optimizer (default: the clan GA) with results as they arrive, committed first."""
 
@@ -112,8 +103,7 @@ class GaDriver(Node):
         super().__init__('ga_driver', **kwargs)
         self.config = p = declare_parameters(self, PARAMETERS)
         try:
-            self.ga_config = GAConfig(lo=p['gene_lo'], hi=p['gene_hi'],
-                                      **{name: p[name] for name in GA_PARAMETERS})
+            self.ga_config = GAConfig.from_parameters(p)
         except ConfigError as error:
             raise ParameterError(f'inconsistent GA parameters for {self.get_name()}:\n'
                                  f'  {error}') from error

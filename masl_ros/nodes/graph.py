@@ -1,4 +1,4 @@
-"""A launch-free node graph: nodes in this process, each on an executor thread, or OS processes."""
+"""A launch-free node graph (nodes in this process or as OS processes), and data to feed it."""
 
 import contextlib
 import os
@@ -11,12 +11,14 @@ import time
 from typing import Callable, Dict, List, Optional, Sequence
 
 from ament_index_python.packages import get_package_prefix
+import numpy as np
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 import yaml
 
+from masl_interfaces.msg import TrialResult
 from masl_ros.nodes.parameters import as_parameters
 from masl_ros.nodes.spinning import SpinThread
 
@@ -214,3 +216,18 @@ def wait_for_subscriber(publisher, timeout_s: float = 30.0):
     """Wait until ``publisher`` has been matched by at least one subscription."""
     wait_until(lambda: publisher.get_subscription_count() > 0, timeout_s,
                f'a subscriber on {publisher.topic_name}')
+
+
+def synthetic_results(rng: np.random.Generator, genes: np.ndarray, repeats: int,
+                      run_id: str, task: str) -> list:
+    """
+    Return successful TrialResults for ``repeats`` attempts of each sequence (rows).
+
+    Times uniform in [1, 8] s and forces in [2, 20] N: data to train a model node on in
+    tests and benchmarks, without running a cell.
+    """
+    return [TrialResult(run_id=run_id, trial_id=f'synthetic-{index}', repeat_index=repeat,
+                        stage_count=len(row) // 20, task=task, outcome=TrialResult.SUCCESS,
+                        time_s=float(rng.uniform(1.0, 8.0)),
+                        mean_force_n=float(rng.uniform(2.0, 20.0)), genes=row.tolist())
+            for index, row in enumerate(genes) for repeat in range(repeats)]

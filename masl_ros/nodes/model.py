@@ -15,6 +15,7 @@ from masl_ros.nodes.convert import attempt_of, quality_response
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
+from masl_ros.nodes.shared_parameters import GENE_SPACE, SCORING
 from masl_ros.nodes.spinning import SideNode
 from masl_ros.nodes.topics import (DIAGNOSTICS, GET_QUALITY, in_namespace, PREDICT, RESULTS_TOPIC,
                                    TRIAL_QOS)
@@ -22,10 +23,7 @@ from masl_ros.search.gene_space import ConfigError, GeneSpace
 from masl_ros.search.scoring import Scoring
 from masl_ros.search.store import StoreError, TrialStore
 from masl_ros.tasks import task_names
-from masl_ros.tasks.valve_body import valve_body_ga_parameters
 from masl_ros.trial import AttemptKey, parse_trial_id
-
-_STUDY = valve_body_ga_parameters()
 
 PARAMETERS = (
     ParamSpec('task', 'valve_body', 'Learn only results of this task ("" = of every task).',
@@ -33,12 +31,8 @@ PARAMETERS = (
     ParamSpec('store_path', '', 'Trial store to learn from at start, and to catch up from '
               'when a request names attempts not heard on the topic ("" = none); a relative '
               'path is taken from the working directory and logged absolute.'),
-    ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower gene bounds; inputs map to [-1, 1].'),
-    ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper gene bounds; inputs map to [-1, 1].'),
-    ParamSpec('mutable', _STUDY['mutable'].tolist(), 'Gene elements the quality surface spans.'),
-    ParamSpec('beta', 1.0, 'Weight of time against force in the score, Eq. (3).', 0.0, 1.0),
-    ParamSpec('t_max_s', 10.0, 'Time that scores 0, Eq. (3), s.', 1e-3, 1e4),
-    ParamSpec('f_max_n', 50.0, 'Mean force that scores 0, Eq. (3), N.', 1e-3, 1e4),
+    *GENE_SPACE,
+    *SCORING,
     ParamSpec('hidden_layer_sizes', [20], 'Neurons per hidden layer.', minimum=1, maximum=1000),
     ParamSpec('max_epochs', 5000, 'Training epochs (lbfgs: iterations) at most.', 1, 1000000),
     ParamSpec('solver', 'lbfgs', 'MLPRegressor solver.', choices=('lbfgs', 'adam', 'sgd')),

@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from masl_ros.checks import check_count
+
 RANDOM = 'random'
 MODEL = 'model'
 
@@ -25,11 +27,6 @@ class ChildChoice:
     children: np.ndarray
     origins: tuple
     note: str = ''
-
-
-def _check_count(name, value, minimum):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f'{name} must be an integer >= {minimum}, got {value!r}')
 
 
 def _random(parent, sigma, n_children, space, rng, note=''):
@@ -61,7 +58,7 @@ class ChildStrategy(abc.ABC):
     """How a clan's children are chosen; the first ``warmup_generations`` are unassisted."""
 
     def __init__(self, warmup_generations: int = 3):
-        _check_count('warmup_generations', warmup_generations, 0)
+        check_count('warmup_generations', warmup_generations, 0)
         self.warmup_generations = warmup_generations
 
     def choose(self, generation: int, parent: np.ndarray, sigma: np.ndarray,
@@ -118,7 +115,7 @@ class _ModelStrategy(ChildStrategy):
 
     def __init__(self, predict_scores, candidate_pool: int, warmup_generations: int):
         super().__init__(warmup_generations)
-        _check_count('candidate_pool', candidate_pool, 1)
+        check_count('candidate_pool', candidate_pool, 1)
         self.predict_scores = predict_scores
         self.candidate_pool = candidate_pool
 
@@ -183,7 +180,7 @@ class QualityGated(_ModelStrategy):
     def __init__(self, predict_scores, quality, candidate_pool: int = 1000,
                  warmup_generations: int = 3, min_random: int = 0):
         super().__init__(predict_scores, candidate_pool, warmup_generations)
-        _check_count('min_random', min_random, 0)
+        check_count('min_random', min_random, 0)
         self.quality = quality
         self.min_random = min_random
 

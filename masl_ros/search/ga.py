@@ -140,7 +140,7 @@ class ClanGA:
         if self._told[index]:
             raise ValueError(f'attempt {tuple(key)} was already told')
         self._scores[index] = self.scoring.score(result)
-        self._times_s[index] = result.time_s if result.succeeded else self.config.t_max_s
+        self._times_s[index] = self.scoring.counted_time_s(result)
         self._succeeded[index] = result.succeeded
         self._told[index] = True
         if not self._told.all():

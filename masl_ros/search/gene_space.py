@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 
+from masl_ros.checks import count_problem
 from masl_ros.search.scoring import score_problems, Scoring
 
 
@@ -19,6 +20,8 @@ RANDOM_SEARCH = 'random'  # uniform random search (masl_ros.search.optimizers.ra
 TPE = 'tpe'               # Optuna's TPESampler (masl_ros.search.optimizers.tpe)
 CMAES = 'cmaes'           # the cmaes library's CMA, one per clan (search.optimizers.cma_es)
 OPTIMIZERS = (CLAN_GA, RANDOM_SEARCH, TPE, CMAES)
+# The ga_driver's names of the bounds; every other GAConfig field is a parameter of its name.
+PARAMETER_NAMES = {'gene_lo': 'lo', 'gene_hi': 'hi'}
 
 
 class ConfigError(ValueError):
@@ -224,6 +227,13 @@ class GAConfig:
             raise ConfigError([f'unknown GA parameter(s) {unknown}; allowed: {sorted(known)}'])
         return cls(**values)
 
+    @classmethod
+    def from_parameters(cls, params: dict) -> 'GAConfig':
+        """Build from ga_driver parameters (a node's or a study file's); other keys are ignored."""
+        known = {f.name for f in fields(cls)}
+        values = {PARAMETER_NAMES.get(name, name): value for name, value in params.items()}
+        return cls(**{name: value for name, value in values.items() if name in known})
+
 
 def _element_problems(lo, hi, mutable, sigma0, grandparent):
     problems = _bound_problems(lo, hi)
@@ -243,11 +253,8 @@ def _count_problems(config):
     problems = []
     for name, minimum in [('n_clans', 1), ('n_children', 1), ('n_repeats', 1),
                           ('n_generations', 1), ('seed', 0)]:
-        value = getattr(config, name)
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
-                or value < minimum:
-            problems.append(f'{name} must be an integer >= {minimum}, got {value!r}')
-    return problems
+        problems.append(count_problem(name, getattr(config, name), minimum))
+    return [problem for problem in problems if problem]
 
 
 def _selection_problems(selection, lcb_z):

@@ -43,8 +43,7 @@ class RacingGA(ClanGA):
         if self._told[clan, member, repeat]:
             raise ValueError(f'attempt {tuple(key)} was already told')
         self._scores[clan, member, repeat] = self.scoring.score(result)
-        self._times_s[clan, member, repeat] = (result.time_s if result.succeeded
-                                               else self.config.t_max_s)
+        self._times_s[clan, member, repeat] = self.scoring.counted_time_s(result)
         self._succeeded[clan, member, repeat] = result.succeeded
         self._told[clan, member, repeat] = True
         if (self._opened[clan] & ~self._told[clan]).any():

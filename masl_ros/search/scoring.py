@@ -49,6 +49,10 @@ class Scoring:
         if problems:
             raise ValueError('invalid score parameters: ' + '; '.join(problems))
 
+    def counted_time_s(self, result: AttemptResult) -> float:
+        """Return the attempt's time as expected times count it: a failure counts as t_max."""
+        return result.time_s if result.succeeded else self.t_max_s
+
     def score(self, result: AttemptResult) -> float:
         """Score one attempt result."""
         return float(self.scores([result.outcome], [result.time_s], [result.mean_force_n])[0])

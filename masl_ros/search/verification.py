@@ -21,6 +21,7 @@ import re
 import numpy as np
 from scipy import stats
 
+from masl_ros.checks import check_count
 from masl_ros.trial import Attempt, AttemptKey, Trial
 
 VERIFY_KEY = 3
@@ -80,11 +81,7 @@ class VerifySettings:
 
     def __post_init__(self):
         for name, minimum in (('repeats', 2), ('every', 0)):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
-                    or value < minimum:
-                raise ValueError(f'verify {name} must be an integer >= {minimum}, '
-                                 f'got {value!r}')
+            check_count(f'verify {name}', getattr(self, name), minimum)
         if not (isinstance(self.alpha, (int, float)) and 0.0 < self.alpha < 1.0):
             raise ValueError(f'verify alpha must be in (0, 1), got {self.alpha!r}')
         if not isinstance(self.keep_answer, bool):
@@ -303,8 +300,7 @@ class Verification:
         if self._told[index, key.repeat]:
             raise ValueError(f'attempt {tuple(key)} was already told')
         self._scores[index, key.repeat] = self.scoring.score(result)
-        self._times_s[index, key.repeat] = (result.time_s if result.succeeded
-                                            else self.scoring.t_max_s)
+        self._times_s[index, key.repeat] = self.scoring.counted_time_s(result)
         self._succeeded[index, key.repeat] = result.succeeded
         self._forces_n[index, key.repeat] = result.mean_force_n
         self._told[index, key.repeat] = True

@@ -6,6 +6,7 @@ primitive's start pose: (x, y, z) in m and rotation about the tool axis in rad. 
 it presses (force control along the tool axis) and when it is exhausted are its own.
 """
 
+import abc
 import math
 
 import numpy as np
@@ -13,7 +14,30 @@ import numpy as np
 from masl_ros.genes import Primitive
 
 
-class SpiralSearch:
+class SearchPattern(abc.ABC):
+    """
+    A primitive's reference pattern, built from its stage's named parameters.
+
+    ``presses``: whether force control holds the tool against the part during it.
+    """
+
+    presses: bool
+
+    @abc.abstractmethod
+    def __init__(self, params):
+        """Take the stage's parameters (names as in ``genes.LAYOUT``)."""
+
+    @abc.abstractmethod
+    def advance(self, dt_s):
+        """Move on by one tick; return the offset (x, y, z m, rotation rad) from the start."""
+
+    @property
+    @abc.abstractmethod
+    def exhausted(self):
+        """Whether the pattern has run its whole course."""
+
+
+class SpiralSearch(SearchPattern):
     """Archimedean spiral r = pitch * theta / (2 pi) in the tool plane at constant path speed."""
 
     presses = True
@@ -41,7 +65,7 @@ class SpiralSearch:
         return self.theta >= self.theta_end
 
 
-class LinearMove:
+class LinearMove(SearchPattern):
     """A straight move in the tool frame with a proportional tool rotation, no pressing."""
 
     presses = False
@@ -67,7 +91,7 @@ class LinearMove:
         return self.travelled_m >= self.distance_m
 
 
-class RadialSearch:
+class RadialSearch(SearchPattern):
     """Back-and-forth rotation about the tool axis within +-range/2, with axial hopping."""
 
     presses = True

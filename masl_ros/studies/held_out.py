@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from masl_ros.checks import check_count
 from masl_ros.search.assist import Unassisted
 from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.runner import new_ga
@@ -23,11 +24,8 @@ _UINT32_END = 2 ** 32
 
 def held_out_seeds(n_seeds: int, root: int = 0) -> np.ndarray:
     """Return ``n_seeds`` start-uncertainty seeds (uint32) of the held-out bank ``root``."""
-    if isinstance(n_seeds, bool) or not isinstance(n_seeds, (int, np.integer)) or n_seeds < 2:
-        raise ValueError(f'n_seeds must be an integer >= 2 (a standard error needs two), '
-                         f'got {n_seeds!r}')
-    if isinstance(root, bool) or not isinstance(root, (int, np.integer)) or root < 0:
-        raise ValueError(f'root must be an integer >= 0, got {root!r}')
+    check_count('n_seeds', n_seeds, 2, why='a standard error needs two')
+    check_count('root', root, 0)
     return np.array([np.random.SeedSequence(root, spawn_key=(HELD_OUT_KEY, i))
                      .generate_state(1)[0] for i in range(n_seeds)], dtype=np.uint32)
 
@@ -67,7 +65,7 @@ def summarize(genes, results, scoring) -> Validation:
     results = tuple(results)
     if len(results) < 2:
         raise ValueError(f'need at least 2 results for a standard error, got {len(results)}')
-    times_s = np.array([r.time_s if r.succeeded else scoring.t_max_s for r in results])
+    times_s = np.array([scoring.counted_time_s(r) for r in results])
     scores = scoring.scores([r.outcome for r in results], [r.time_s for r in results],
                             [r.mean_force_n for r in results])
     counts = {}

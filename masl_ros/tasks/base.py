@@ -1,7 +1,7 @@
 """The task plug-in interface of the cell, and the registry of tasks by name."""
 
 import abc
-import inspect
+import dataclasses
 import math
 import numbers
 
@@ -32,17 +32,18 @@ def get_task(name, **options):
     """
     if name not in _REGISTRY:
         raise ValueError(f'unknown task {name!r}; known tasks: {", ".join(task_names())}')
-    parameters = inspect.signature(_REGISTRY[name]).parameters
-    accepted = list(parameters)
-    unknown = sorted(set(options) - set(accepted))
+    task = _REGISTRY[name]
+    defaults = {f.name: f.default for f in dataclasses.fields(task.options_type)}
+    unknown = sorted(set(options) - set(defaults))
     if unknown:
         raise ValueError(f'task {name!r} has no option(s) {", ".join(unknown)}; '
-                         f'its options: {", ".join(accepted)}')
+                         f'its options: {", ".join(defaults)}')
     for option, value in options.items():
-        problem = _kind_problem(value, parameters[option].default)
+        problem = _kind_problem(value, defaults[option])
         if problem:
             raise ValueError(f'{option} = {value!r} is not allowed: {problem}')
-    return _REGISTRY[name](**options)
+    return task(task.options_type(**{option: tuple(value) if isinstance(value, list) else value
+                                     for option, value in options.items()}))
 
 
 def _is_number(value) -> bool:
@@ -111,17 +112,26 @@ def check_signs(positive, non_negative):
             raise ValueError(f'{option}={value} must be >= 0')
 
 
+def check_start(options):
+    """Raise ValueError unless the options' start uncertainty ranges are >= 0."""
+    check_signs({}, {'offset_range_m': options.offset_range_m,
+                     'rotation_range_rad': options.rotation_range_rad})
+
+
 class Task(abc.ABC):
     """
     An assembly the cell can run: fixture, tool, start uncertainty and success judgement.
 
     A task owns everything part-specific; the cell (arm, sensor, force control,
-    primitives) never changes for a new task. Subclasses set ``name`` and
-    ``tool_file`` (a tool fragment in ``urdf/``) and implement the methods below.
+    primitives) never changes for a new task. Subclasses set ``name``, ``tool_file`` (a
+    tool fragment in ``urdf/``) and ``options_type`` (a frozen dataclass of the task's
+    options with their defaults, which checks them when built), take an instance of it
+    as their one constructor argument, and implement the methods below.
     """
 
     name = ''
     tool_file = ''
+    options_type = None
 
     @abc.abstractmethod
     def tool_substitutions(self):
@@ -157,17 +167,14 @@ class OffsetRotatedTask(Task):
     +-``rotation_range_rad``, in that order from the attempt's generator.
     """
 
-    def _set_start(self, fixture_position, approach_gap_m, offset_range_m, rotation_range_rad,
-                   nominal_offset_xy_m, nominal_rotation_rad):
+    def _set_start(self, options):
         """Keep the fixture position, the approach gap and the start uncertainty."""
-        check_signs({}, {'offset_range_m': offset_range_m,
-                         'rotation_range_rad': rotation_range_rad})
-        self.fixture_position = np.asarray(fixture_position, dtype=float)
-        self.approach_gap_m = approach_gap_m
-        self.offset_range_m = offset_range_m
-        self.rotation_range_rad = rotation_range_rad
-        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
-        self.nominal_rotation_rad = float(nominal_rotation_rad)
+        self.fixture_position = np.asarray(options.fixture_position, dtype=float)
+        self.approach_gap_m = options.approach_gap_m
+        self.offset_range_m = options.offset_range_m
+        self.rotation_range_rad = options.rotation_range_rad
+        self.nominal_offset_xy_m = np.asarray(options.nominal_offset_xy_m, dtype=float)
+        self.nominal_rotation_rad = float(options.nominal_rotation_rad)
 
     def start_pose(self, rng):
         """Home pose shifted and rotated (about world z) by nominal plus random offsets."""

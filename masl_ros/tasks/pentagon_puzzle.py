@@ -1,19 +1,73 @@
 """The pentagonal puzzle: a pentagonal piece into a round lip, then rotated into its pocket."""
 
+from dataclasses import dataclass
 import math
 
 import numpy as np
 import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
-from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task, soft_contacts,
-                                 tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, check_start, OffsetRotatedTask, register_task,
+                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
 from masl_ros.tasks.box_walls import polygon_hole_boxes, static_boxes
 from masl_ros.tasks.fixtures import static_body
 
 SIDES = 5
 SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
 HALF_SECTOR_RAD = SECTOR_RAD / 2.0
+
+
+@dataclass(frozen=True)
+class PentagonPuzzleOptions:
+    """The puzzle's geometry, start uncertainty and contact (m, rad, N/m); checked when built."""
+
+    piece_inradius_m: float = 0.008
+    piece_length_m: float = 0.02
+    lip_clearance_m: float = 0.0005
+    lip_depth_m: float = 0.003
+    lip_chamfer_m: float = 0.001
+    pocket_clearance_m: float = 0.0016
+    pocket_depth_m: float = 0.006
+    fixture_position: tuple = (0.5, 0.0, 0.2)
+    approach_gap_m: float = 0.001
+    offset_range_m: float = 0.002
+    rotation_range_rad: float = 0.35
+    nominal_offset_xy_m: tuple = (0.0, 0.0)
+    nominal_rotation_rad: float = 0.0
+    insertion_depth_m: float = 0.0005
+    contact_stiffness_n_m: float = 1e4
+    friction: float = 0.3
+
+    def __post_init__(self):
+        check_signs({'piece_inradius_m': self.piece_inradius_m,
+                     'piece_length_m': self.piece_length_m,
+                     'lip_clearance_m': self.lip_clearance_m,
+                     'pocket_clearance_m': self.pocket_clearance_m,
+                     'lip_depth_m': self.lip_depth_m, 'pocket_depth_m': self.pocket_depth_m},
+                    {'lip_chamfer_m': self.lip_chamfer_m})
+        check_start(self)
+        if self.pocket_inradius_m >= self.lip_radius_m:
+            raise ValueError(f'pocket_clearance_m={self.pocket_clearance_m} leaves no ledge: '
+                             f'the pocket inradius {self.pocket_inradius_m:.5f} m must be '
+                             f'below the lip radius {self.lip_radius_m:.5f} m')
+        if self.insertion_depth_m <= 0 or self.insertion_depth_m >= self.pocket_depth_m:
+            raise ValueError(f'insertion_depth_m={self.insertion_depth_m}; allowed (0, '
+                             f'pocket_depth_m={self.pocket_depth_m})')
+
+    @property
+    def piece_circumradius_m(self):
+        """Return the pentagon's circumradius, m."""
+        return self.piece_inradius_m / math.cos(HALF_SECTOR_RAD)
+
+    @property
+    def lip_radius_m(self):
+        """Return the lip radius: the piece's circumradius plus half the lip clearance, m."""
+        return self.piece_circumradius_m + self.lip_clearance_m / 2.0
+
+    @property
+    def pocket_inradius_m(self):
+        """Return the pocket inradius: the piece's plus half the pocket clearance, m."""
+        return self.piece_inradius_m + self.pocket_clearance_m / 2.0
 
 
 @register_task
@@ -36,36 +90,22 @@ class PentagonPuzzle(OffsetRotatedTask):
     name = 'pentagon_puzzle'
     tool_file = 'tool_pentagon.urdf.xml'
 
-    def __init__(self, piece_inradius_m=0.008, piece_length_m=0.02, lip_clearance_m=0.0005,
-                 lip_depth_m=0.003, lip_chamfer_m=0.001, pocket_clearance_m=0.0016,
-                 pocket_depth_m=0.006, fixture_position=(0.5, 0.0, 0.2),
-                 approach_gap_m=0.001, offset_range_m=0.002, rotation_range_rad=0.35,
-                 nominal_offset_xy_m=(0.0, 0.0), nominal_rotation_rad=0.0,
-                 insertion_depth_m=0.0005, contact_stiffness_n_m=1e4, friction=0.3):
-        check_signs({'piece_inradius_m': piece_inradius_m, 'piece_length_m': piece_length_m,
-                     'lip_clearance_m': lip_clearance_m, 'pocket_clearance_m':
-                     pocket_clearance_m, 'lip_depth_m': lip_depth_m,
-                     'pocket_depth_m': pocket_depth_m}, {'lip_chamfer_m': lip_chamfer_m})
-        self._set_start(fixture_position, approach_gap_m, offset_range_m, rotation_range_rad,
-                        nominal_offset_xy_m, nominal_rotation_rad)
-        self.piece_inradius_m = piece_inradius_m
-        self.piece_circumradius_m = piece_inradius_m / math.cos(HALF_SECTOR_RAD)
-        self.lip_radius_m = self.piece_circumradius_m + lip_clearance_m / 2.0
-        self.pocket_inradius_m = piece_inradius_m + pocket_clearance_m / 2.0
-        if self.pocket_inradius_m >= self.lip_radius_m:
-            raise ValueError(f'pocket_clearance_m={pocket_clearance_m} leaves no ledge: the '
-                             f'pocket inradius {self.pocket_inradius_m:.5f} m must be below '
-                             f'the lip radius {self.lip_radius_m:.5f} m')
-        if insertion_depth_m <= 0 or insertion_depth_m >= pocket_depth_m:
-            raise ValueError(f'insertion_depth_m={insertion_depth_m}; allowed (0, '
-                             f'pocket_depth_m={pocket_depth_m})')
-        self.piece_length_m = piece_length_m
-        self.lip_depth_m = lip_depth_m
-        self.lip_chamfer_m = lip_chamfer_m
-        self.pocket_depth_m = pocket_depth_m
-        self.insertion_depth_m = insertion_depth_m
-        self.contact_stiffness_n_m = contact_stiffness_n_m
-        self.friction = friction
+    options_type = PentagonPuzzleOptions
+
+    def __init__(self, options: PentagonPuzzleOptions = PentagonPuzzleOptions()):
+        o = self.options = options
+        self._set_start(o)
+        self.piece_inradius_m = o.piece_inradius_m
+        self.piece_circumradius_m = o.piece_circumradius_m
+        self.lip_radius_m = o.lip_radius_m
+        self.pocket_inradius_m = o.pocket_inradius_m
+        self.piece_length_m = o.piece_length_m
+        self.lip_depth_m = o.lip_depth_m
+        self.lip_chamfer_m = o.lip_chamfer_m
+        self.pocket_depth_m = o.pocket_depth_m
+        self.insertion_depth_m = o.insertion_depth_m
+        self.contact_stiffness_n_m = o.contact_stiffness_n_m
+        self.friction = o.friction
 
     @property
     def rotation_tolerance_rad(self):

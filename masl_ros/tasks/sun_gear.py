@@ -1,13 +1,14 @@
 """The sun gear: a 31-tooth sun gear through a round hub, turned to mesh three free planets."""
 
+from dataclasses import dataclass
 import math
 
 import numpy as np
 import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
-from masl_ros.tasks.base import (check_signs, OffsetRotatedTask, register_task, soft_contacts,
-                                 tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, check_start, OffsetRotatedTask, register_task,
+                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
 from masl_ros.tasks.box_walls import Box, polygon_hole_boxes, static_boxes
 
 SUN_TEETH = 31                 # the paper's sun gear
@@ -38,6 +39,48 @@ def _gear_tooth_boxes(teeth, module_m, tooth_width_m, length_m, phase_rad):
     return boxes
 
 
+@dataclass(frozen=True)
+class SunGearOptions:
+    """The sun gear's geometry, start uncertainty and contact (m, rad, N m, N/m); checked."""
+
+    module_m: float = 0.001
+    backlash_m: float = 0.001
+    sun_length_m: float = 0.01
+    planet_face_width_m: float = 0.006
+    planet_friction_nm: float = 0.01
+    hub_depth_m: float = 0.002
+    hub_clearance_m: float = 0.0006
+    fixture_position: tuple = (0.5, 0.0, 0.2)
+    approach_gap_m: float = 0.001
+    offset_range_m: float = 0.001
+    rotation_range_rad: float = 0.3
+    nominal_offset_xy_m: tuple = (0.0, 0.0)
+    nominal_rotation_rad: float = 0.0
+    insertion_depth_m: float = 0.0015
+    contact_stiffness_n_m: float = 3e3
+    friction: float = 0.3
+
+    def __post_init__(self):
+        check_signs({'module_m': self.module_m, 'backlash_m': self.backlash_m,
+                     'sun_length_m': self.sun_length_m,
+                     'planet_face_width_m': self.planet_face_width_m,
+                     'hub_depth_m': self.hub_depth_m, 'hub_clearance_m': self.hub_clearance_m,
+                     'insertion_depth_m': self.insertion_depth_m},
+                    {'planet_friction_nm': self.planet_friction_nm})
+        check_start(self)
+        circular_pitch_m = math.pi * self.module_m
+        if self.backlash_m >= circular_pitch_m:
+            raise ValueError(f'backlash_m={self.backlash_m} leaves no teeth; allowed (0, the '
+                             f'circular pitch {circular_pitch_m:.5f} m)')
+        if self.insertion_depth_m >= self.planet_face_width_m:
+            raise ValueError(f'insertion_depth_m={self.insertion_depth_m}; allowed (0, '
+                             f'planet_face_width_m={self.planet_face_width_m})')
+        reach_m = self.hub_depth_m + PLATE_GAP_M + self.insertion_depth_m
+        if self.sun_length_m <= reach_m:
+            raise ValueError(f'sun_length_m={self.sun_length_m} is too short to reach '
+                             f'insertion_depth_m below the planets; allowed > {reach_m:.4f}')
+
+
 @register_task
 class SunGear(OffsetRotatedTask):
     """
@@ -63,45 +106,27 @@ class SunGear(OffsetRotatedTask):
     name = 'sun_gear'
     tool_file = 'tool_sun_gear.urdf.xml'
 
-    def __init__(self, module_m=0.001, backlash_m=0.001, sun_length_m=0.01,
-                 planet_face_width_m=0.006, planet_friction_nm=0.01, hub_depth_m=0.002,
-                 hub_clearance_m=0.0006, fixture_position=(0.5, 0.0, 0.2),
-                 approach_gap_m=0.001, offset_range_m=0.001, rotation_range_rad=0.3,
-                 nominal_offset_xy_m=(0.0, 0.0), nominal_rotation_rad=0.0,
-                 insertion_depth_m=0.0015, contact_stiffness_n_m=3e3, friction=0.3):
-        check_signs({'module_m': module_m, 'backlash_m': backlash_m, 'sun_length_m':
-                     sun_length_m, 'planet_face_width_m': planet_face_width_m,
-                     'hub_depth_m': hub_depth_m, 'hub_clearance_m': hub_clearance_m,
-                     'insertion_depth_m': insertion_depth_m},
-                    {'planet_friction_nm': planet_friction_nm})
-        self._set_start(fixture_position, approach_gap_m, offset_range_m, rotation_range_rad,
-                        nominal_offset_xy_m, nominal_rotation_rad)
-        circular_pitch_m = math.pi * module_m
-        if backlash_m >= circular_pitch_m:
-            raise ValueError(f'backlash_m={backlash_m} leaves no teeth; allowed (0, the '
-                             f'circular pitch {circular_pitch_m:.5f} m)')
-        if insertion_depth_m >= planet_face_width_m:
-            raise ValueError(f'insertion_depth_m={insertion_depth_m}; allowed (0, '
-                             f'planet_face_width_m={planet_face_width_m})')
-        reach_m = hub_depth_m + PLATE_GAP_M + insertion_depth_m
-        if sun_length_m <= reach_m:
-            raise ValueError(f'sun_length_m={sun_length_m} is too short to reach '
-                             f'insertion_depth_m below the planets; allowed > {reach_m:.4f}')
+    options_type = SunGearOptions
+
+    def __init__(self, options: SunGearOptions = SunGearOptions()):
+        o = self.options = options
+        self._set_start(o)
+        module_m = o.module_m
         self.module_m = module_m
-        self.backlash_m = backlash_m
-        self.tooth_width_m = (circular_pitch_m - backlash_m) / 2.0
+        self.backlash_m = o.backlash_m
+        self.tooth_width_m = (math.pi * module_m - o.backlash_m) / 2.0
         self.sun_pitch_radius_m = module_m * SUN_TEETH / 2.0
         self.sun_tip_radius_m = self.sun_pitch_radius_m + ADDENDUM * module_m
         self.planet_pitch_radius_m = module_m * PLANET_TEETH / 2.0
         self.centre_distance_m = self.sun_pitch_radius_m + self.planet_pitch_radius_m
-        self.hub_radius_m = self.sun_tip_radius_m + hub_clearance_m / 2.0
-        self.sun_length_m = sun_length_m
-        self.planet_face_width_m = planet_face_width_m
-        self.planet_friction_nm = planet_friction_nm
-        self.hub_depth_m = hub_depth_m
-        self.insertion_depth_m = insertion_depth_m
-        self.contact_stiffness_n_m = contact_stiffness_n_m
-        self.friction = friction
+        self.hub_radius_m = self.sun_tip_radius_m + o.hub_clearance_m / 2.0
+        self.sun_length_m = o.sun_length_m
+        self.planet_face_width_m = o.planet_face_width_m
+        self.planet_friction_nm = o.planet_friction_nm
+        self.hub_depth_m = o.hub_depth_m
+        self.insertion_depth_m = o.insertion_depth_m
+        self.contact_stiffness_n_m = o.contact_stiffness_n_m
+        self.friction = o.friction
 
     @property
     def planet_top_z(self):

@@ -1,10 +1,41 @@
 """The transmission valve body: a plug into one of three receptor holes by spiral search."""
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from masl_ros.genes import Primitive, sequence_bounds, stage_genes, STAGE_LENGTH
 from masl_ros.tasks.base import register_task, soft_contacts, Task, tool_down_pose
 from masl_ros.tasks.fixtures import holed_plate
+
+
+@dataclass(frozen=True)
+class ValveBodyOptions:
+    """The valve body's geometry, start uncertainty and contact (m, N/m); checked when built."""
+
+    plug_diameter_m: float = 0.012
+    clearance_m: float = 0.001
+    chamfer_m: float = 0.001
+    hole_depth_m: float = 0.02
+    hole_pitch_m: float = 0.05
+    target_hole: int = 1
+    body_position: tuple = (0.5, 0.0, 0.2)
+    approach_gap_m: float = 0.001
+    offset_range_m: float = 0.003
+    nominal_offset_xy_m: tuple = (0.0, 0.0)
+    insertion_depth_m: float = 0.0019
+    contact_stiffness_n_m: float = 3e4
+    friction: float = 0.3
+    collision_margin_m: float = 1e-4
+
+    def __post_init__(self):
+        if self.clearance_m <= 0 or self.plug_diameter_m <= 0:
+            raise ValueError(f'plug_diameter_m={self.plug_diameter_m} and clearance_m='
+                             f'{self.clearance_m} must be > 0')
+        if self.target_hole not in (0, 1, 2):
+            raise ValueError(f'target_hole={self.target_hole!r}; allowed 0, 1, 2')
+        if self.offset_range_m < 0:
+            raise ValueError(f'offset_range_m={self.offset_range_m} must be >= 0')
 
 
 @register_task
@@ -19,33 +50,24 @@ class ValveBody(Task):
 
     name = 'valve_body'
     tool_file = 'tool_valve_plug.urdf.xml'
+    options_type = ValveBodyOptions
 
-    def __init__(self, plug_diameter_m=0.012, clearance_m=0.001, chamfer_m=0.001,
-                 hole_depth_m=0.02, hole_pitch_m=0.05, target_hole=1,
-                 body_position=(0.5, 0.0, 0.2), approach_gap_m=0.001, offset_range_m=0.003,
-                 nominal_offset_xy_m=(0.0, 0.0), insertion_depth_m=0.0019,
-                 contact_stiffness_n_m=3e4, friction=0.3, collision_margin_m=1e-4):
-        if clearance_m <= 0 or plug_diameter_m <= 0:
-            raise ValueError(f'plug_diameter_m={plug_diameter_m} and clearance_m='
-                             f'{clearance_m} must be > 0')
-        if target_hole not in (0, 1, 2):
-            raise ValueError(f'target_hole={target_hole!r}; allowed 0, 1, 2')
-        if offset_range_m < 0:
-            raise ValueError(f'offset_range_m={offset_range_m} must be >= 0')
-        self.plug_radius_m = plug_diameter_m / 2.0
-        self.hole_radius_m = self.plug_radius_m + clearance_m / 2.0
-        self.chamfer_m = chamfer_m
-        self.hole_depth_m = hole_depth_m
-        self.hole_pitch_m = hole_pitch_m
-        self.target_hole = target_hole
-        self.body_position = np.asarray(body_position, dtype=float)
-        self.approach_gap_m = approach_gap_m
-        self.offset_range_m = offset_range_m
-        self.nominal_offset_xy_m = np.asarray(nominal_offset_xy_m, dtype=float)
-        self.insertion_depth_m = insertion_depth_m
-        self.contact_stiffness_n_m = contact_stiffness_n_m
-        self.friction = friction
-        self.collision_margin_m = collision_margin_m
+    def __init__(self, options: ValveBodyOptions = ValveBodyOptions()):
+        o = self.options = options
+        self.plug_radius_m = o.plug_diameter_m / 2.0
+        self.hole_radius_m = self.plug_radius_m + o.clearance_m / 2.0
+        self.chamfer_m = o.chamfer_m
+        self.hole_depth_m = o.hole_depth_m
+        self.hole_pitch_m = o.hole_pitch_m
+        self.target_hole = o.target_hole
+        self.body_position = np.asarray(o.body_position, dtype=float)
+        self.approach_gap_m = o.approach_gap_m
+        self.offset_range_m = o.offset_range_m
+        self.nominal_offset_xy_m = np.asarray(o.nominal_offset_xy_m, dtype=float)
+        self.insertion_depth_m = o.insertion_depth_m
+        self.contact_stiffness_n_m = o.contact_stiffness_n_m
+        self.friction = o.friction
+        self.collision_margin_m = o.collision_margin_m
         self.plug_length_m = 0.04
 
     def tool_substitutions(self):
