@@ -112,10 +112,20 @@ def check_signs(positive, non_negative):
             raise ValueError(f'{option}={value} must be >= 0')
 
 
-def check_start(options):
-    """Raise ValueError unless the options' start uncertainty ranges are >= 0."""
-    check_signs({}, {'offset_range_m': options.offset_range_m,
-                     'rotation_range_rad': options.rotation_range_rad})
+@dataclasses.dataclass(frozen=True)
+class OffsetRotatedOptions:
+    """Where an offset-rotated task's fixture stands and how its attempts start (m, rad)."""
+
+    fixture_position: tuple = (0.5, 0.0, 0.2)
+    approach_gap_m: float = 0.001
+    offset_range_m: float = 0.002
+    rotation_range_rad: float = 0.3
+    nominal_offset_xy_m: tuple = (0.0, 0.0)
+    nominal_rotation_rad: float = 0.0
+
+    def __post_init__(self):
+        check_signs({}, {'offset_range_m': self.offset_range_m,
+                         'rotation_range_rad': self.rotation_range_rad})
 
 
 class Task(abc.ABC):

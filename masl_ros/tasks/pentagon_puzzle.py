@@ -7,8 +7,8 @@ import numpy as np
 import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
-from masl_ros.tasks.base import (check_signs, check_start, OffsetRotatedTask, register_task,
-                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, OffsetRotatedOptions, OffsetRotatedTask,
+                                 register_task, soft_contacts, tool_down_pose, tool_x_angle_rad)
 from masl_ros.tasks.box_walls import polygon_hole_boxes, static_boxes
 from masl_ros.tasks.fixtures import static_body
 
@@ -18,9 +18,10 @@ HALF_SECTOR_RAD = SECTOR_RAD / 2.0
 
 
 @dataclass(frozen=True)
-class PentagonPuzzleOptions:
+class PentagonPuzzleOptions(OffsetRotatedOptions):
     """The puzzle's geometry, start uncertainty and contact (m, rad, N/m); checked when built."""
 
+    rotation_range_rad: float = 0.35
     piece_inradius_m: float = 0.008
     piece_length_m: float = 0.02
     lip_clearance_m: float = 0.0005
@@ -28,12 +29,6 @@ class PentagonPuzzleOptions:
     lip_chamfer_m: float = 0.001
     pocket_clearance_m: float = 0.0016
     pocket_depth_m: float = 0.006
-    fixture_position: tuple = (0.5, 0.0, 0.2)
-    approach_gap_m: float = 0.001
-    offset_range_m: float = 0.002
-    rotation_range_rad: float = 0.35
-    nominal_offset_xy_m: tuple = (0.0, 0.0)
-    nominal_rotation_rad: float = 0.0
     insertion_depth_m: float = 0.0005
     contact_stiffness_n_m: float = 1e4
     friction: float = 0.3
@@ -45,7 +40,7 @@ class PentagonPuzzleOptions:
                      'pocket_clearance_m': self.pocket_clearance_m,
                      'lip_depth_m': self.lip_depth_m, 'pocket_depth_m': self.pocket_depth_m},
                     {'lip_chamfer_m': self.lip_chamfer_m})
-        check_start(self)
+        super().__post_init__()
         if self.pocket_inradius_m >= self.lip_radius_m:
             raise ValueError(f'pocket_clearance_m={self.pocket_clearance_m} leaves no ledge: '
                              f'the pocket inradius {self.pocket_inradius_m:.5f} m must be '

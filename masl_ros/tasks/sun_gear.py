@@ -7,8 +7,8 @@ import numpy as np
 import pybullet
 
 from masl_ros.genes import Primitive, stage_genes
-from masl_ros.tasks.base import (check_signs, check_start, OffsetRotatedTask, register_task,
-                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
+from masl_ros.tasks.base import (check_signs, OffsetRotatedOptions, OffsetRotatedTask,
+                                 register_task, soft_contacts, tool_down_pose, tool_x_angle_rad)
 from masl_ros.tasks.box_walls import Box, polygon_hole_boxes, static_boxes
 
 SUN_TEETH = 31                 # the paper's sun gear
@@ -40,9 +40,10 @@ def _gear_tooth_boxes(teeth, module_m, tooth_width_m, length_m, phase_rad):
 
 
 @dataclass(frozen=True)
-class SunGearOptions:
+class SunGearOptions(OffsetRotatedOptions):
     """The sun gear's geometry, start uncertainty and contact (m, rad, N m, N/m); checked."""
 
+    offset_range_m: float = 0.001
     module_m: float = 0.001
     backlash_m: float = 0.001
     sun_length_m: float = 0.01
@@ -50,12 +51,6 @@ class SunGearOptions:
     planet_friction_nm: float = 0.01
     hub_depth_m: float = 0.002
     hub_clearance_m: float = 0.0006
-    fixture_position: tuple = (0.5, 0.0, 0.2)
-    approach_gap_m: float = 0.001
-    offset_range_m: float = 0.001
-    rotation_range_rad: float = 0.3
-    nominal_offset_xy_m: tuple = (0.0, 0.0)
-    nominal_rotation_rad: float = 0.0
     insertion_depth_m: float = 0.0015
     contact_stiffness_n_m: float = 3e3
     friction: float = 0.3
@@ -67,7 +62,7 @@ class SunGearOptions:
                      'hub_depth_m': self.hub_depth_m, 'hub_clearance_m': self.hub_clearance_m,
                      'insertion_depth_m': self.insertion_depth_m},
                     {'planet_friction_nm': self.planet_friction_nm})
-        check_start(self)
+        super().__post_init__()
         circular_pitch_m = math.pi * self.module_m
         if self.backlash_m >= circular_pitch_m:
             raise ValueError(f'backlash_m={self.backlash_m} leaves no teeth; allowed (0, the '
