@@ -117,6 +117,19 @@ def test_a_removed_cells_attempt_is_sent_elsewhere():
     assert (send.cell_id, send.attempt.trial_id) == ('b', 'g0-c0-m0')
 
 
+def test_a_send_says_why_it_is_sent_again():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(3))
+    assert {send.reason for send in dispatcher.assign(0.0)} == {''}   # first sends
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    dispatcher.remove_cell('a')
+    [moved] = dispatcher.assign(1.0)
+    assert (moved.attempt.trial_id, moved.reason) == ('g0-c0-m0', 'cell a left the graph')
+    [timed_out] = dispatcher.assign(11.0)
+    assert (timed_out.attempt.trial_id, timed_out.reason) == (
+        'g0-c0-m0', 'no result from cell b in 10 s')
+
+
 def test_submitting_an_attempt_twice_sends_it_once():
     dispatcher = Dispatcher(['a', 'b', 'c'], timeout_s=10.0)
     dispatcher.submit(jobs(1))

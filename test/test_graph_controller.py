@@ -1,5 +1,7 @@
 """The controller over real DDS: sequences in, results out, in-process and across processes."""
 
+import time
+
 from geometry_msgs.msg import WrenchStamped
 import pytest
 from rcl_interfaces.msg import Log
@@ -8,7 +10,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from graph_helpers import call, Inbox, wait_for_subscriber
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
-from masl_ros.genes import STAGE_LENGTH
+from masl_ros.genes import Primitive, stage_genes, STAGE_LENGTH
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
@@ -81,6 +83,30 @@ def test_the_service_answers_while_topic_attempts_are_queued(cell):
     assert answer.result.trial_id == 'on-demand'
     assert answer.result.outcome == TrialResult.SUCCESS, answer.result.detail
     assert len(inbox.wait_for(3)) == 3
+
+
+def test_a_full_queue_answers_a_service_caller_at_once_with_the_reason(in_process):
+    # 25 mm off, between two holes: three slow spiral stages never find one (90 s sim).
+    in_process.add(Controller, namespace='cell_q', parameters={
+        'max_queued_attempts': 1, 'task_options': '{nominal_offset_xy_m: [0.025, 0.0]}'})
+    probe = in_process.plain_node('probe_q')
+    inbox = Inbox(probe, TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    publisher = probe.create_publisher(GeneSequence, '/cell_q/gene_sequence', TRIAL_QOS)
+    wait_for_subscriber(publisher)
+    slow = stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=30.0,
+                       force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.003,
+                       radius_m=0.02, speed_m_s=0.001, turns=20.0).tolist() * 3
+    publisher.publish(sequence(trial_id='running', genes=slow, stage_count=3))
+    time.sleep(0.5)   # the robot thread takes it at once (it polls its queue every 0.1 s)
+    for trial_id in ('waiting', 'refused'):
+        publisher.publish(sequence(trial_id=trial_id, genes=slow, stage_count=3))
+    (refused,) = inbox.wait_for(1)
+    assert refused.trial_id == 'refused' and 'queue full' in refused.detail
+    client = probe.create_client(RunAttempt, '/cell_q/run_attempt')
+    answer = call(client, RunAttempt.Request(sequence=sequence(trial_id='by-hand')))
+    assert answer.result.outcome == TrialResult.ERROR
+    assert answer.result.trial_id == 'by-hand'
+    assert 'cell cell_q queue full (1 attempts waiting)' in answer.result.detail
 
 
 def test_a_service_attempt_is_answered_under_the_cells_own_name_and_not_published(cell):

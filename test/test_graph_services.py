@@ -217,3 +217,21 @@ def test_a_trained_model_refuses_a_predict_with_no_candidates(model):
     answer = call(predict, Predict.Request(gene_length=20, genes=[]))
     assert not answer.success
     assert answer.message == 'no candidates: genes is empty'
+
+
+def test_results_from_many_cells_at_once_all_reach_the_model(in_process):
+    # 30 cells finishing together, 100 results each, published as fast as Python can: the
+    # model's subscription keeps every one (keep-all), even while its executor lags behind.
+    model = in_process.add(Model, parameters={'min_sequences': 100_000})   # never fits
+    probe = in_process.plain_node('cells')
+    publishers = [probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+                  for _ in range(30)]
+    for publisher in publishers:
+        wait_for_subscriber(publisher)
+    rng = np.random.default_rng(5)
+    results = synthetic_results(rng, random_valve_body_genes(rng, 1500), 2, 'burst',
+                                'valve_body')
+    for i, result in enumerate(results):
+        publishers[i % len(publishers)].publish(result)
+    wait_until(lambda: model.learner.n_attempts == len(results), 60.0,
+               f'{len(results)} results in the model (has {model.learner.n_attempts})')

@@ -85,4 +85,4 @@ def test_once_the_link_is_down_only_the_near_cell_answers(two_sites):
 
 
 def test_the_attempt_cut_off_on_the_far_cell_is_sent_again_to_the_near_cell(two_sites):
-    assert 'no result in time, sending again (send 2) to near' in two_sites.driver_log
+    assert 'sending again (send 2) to near' in two_sites.driver_log

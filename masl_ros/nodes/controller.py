@@ -81,17 +81,24 @@ class Controller(Node):
         self.get_logger().info(
             f'cell {self.cell_id!r} ready for task {self.config["task"]!r}')
 
+    def _queue_full(self) -> AttemptResult:
+        return AttemptResult(Outcome.ERROR, detail=f'cell {self.cell_id} queue full '
+                             f'({self.config["max_queued_attempts"]} attempts waiting)')
+
     def _on_sequence(self, msg: GeneSequence) -> None:
         try:
             self._attempts.put_nowait((msg, None))
         except queue.Full:
-            self._publish(msg, AttemptResult(
-                Outcome.ERROR, detail=f'cell {self.cell_id} queue full '
-                f'({self.config["max_queued_attempts"]} attempts waiting)'), 0.0)
+            self._publish(msg, self._queue_full(), 0.0)
 
     def _on_run_attempt(self, request, response):
         done = concurrent.futures.Future()
-        self._attempts.put((request.sequence, done))
+        try:
+            self._attempts.put_nowait((request.sequence, done))
+        except queue.Full:   # answered at once: the caller may try again or elsewhere
+            response.result = self._reply(request.sequence, self._queue_full(), self.cell_id,
+                                          0.0)
+            return response
         response.result = done.result()
         return response
 

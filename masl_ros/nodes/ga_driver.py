@@ -15,7 +15,7 @@ from masl_ros.nodes.parameters import (absolute_path, declare_parameters, Parame
                                        ParamSpec, store_path_error)
 from masl_ros.nodes.shared_parameters import GENE_SPACE, SCORING
 from masl_ros.nodes.topics import (BEST_GENES, GENE_SEQUENCE, GENERATION_SUMMARY, in_namespace,
-                                   LATCHED, RESULTS_TOPIC, TRIAL_QOS)
+                                   LATCHED, RESULTS_QOS, RESULTS_TOPIC, TRIAL_QOS)
 from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.search.dispatch import ResultStatus
 from masl_ros.search.gene_space import CLAN_GA, ConfigError, GAConfig, OPTIMIZERS, SELECTIONS
@@ -134,7 +134,7 @@ class GaDriver(Node):
         self._started = time.monotonic()
         self._summaries = self.create_publisher(GenerationSummary, GENERATION_SUMMARY, LATCHED)
         self._best = self.create_publisher(Float64MultiArray, BEST_GENES, LATCHED)
-        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
+        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, RESULTS_QOS)
         self.create_timer(p['dispatch_period_s'], self._dispatch)
         self.create_timer(10.0, self._log_progress)
         # Its own thread: a beat must not wait behind a dispatch that waits on the model.
@@ -267,7 +267,7 @@ class GaDriver(Node):
         self._discover_cells()
         for send in self.driver.poll(time.monotonic()):
             if send.n_sends > 1:
-                self.get_logger().warning(f'{send.attempt.key}: no result in time, sending '
+                self.get_logger().warning(f'{tuple(send.attempt.key)}: {send.reason}; sending '
                                           f'again (send {send.n_sends}) to {send.cell_id}')
             self._cell_topics[send.cell_id].publish(sequence_msg(
                 send.attempt, self.config['task'], send.cell_id,

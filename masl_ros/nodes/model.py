@@ -17,8 +17,8 @@ from masl_ros.nodes.parameters import (absolute_path, declare_parameters, Parame
                                        ParamSpec, store_path_error)
 from masl_ros.nodes.shared_parameters import GENE_SPACE, SCORING
 from masl_ros.nodes.spinning import SideNode
-from masl_ros.nodes.topics import (DIAGNOSTICS, GET_QUALITY, in_namespace, PREDICT, RESULTS_TOPIC,
-                                   TRIAL_QOS)
+from masl_ros.nodes.topics import (DIAGNOSTICS, GET_QUALITY, in_namespace, PREDICT, RESULTS_QOS,
+                                   RESULTS_TOPIC)
 from masl_ros.search.gene_space import ConfigError, GeneSpace
 from masl_ros.search.scoring import Scoring
 from masl_ros.search.store import StoreError, TrialStore
@@ -80,7 +80,7 @@ class Model(Node):
                 self._learn_store(self.store_path)
             except StoreError as error:
                 raise store_path_error(error) from error
-        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, TRIAL_QOS)
+        self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, RESULTS_QOS)
         # A request may wait for results still to come on the topic: the services are on a
         # node and executor thread of their own (nodes/spinning.py), named as this node's.
         self._side = SideNode(self, 'services')

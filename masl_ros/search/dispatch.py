@@ -27,12 +27,17 @@ class ResultStatus(enum.Enum):
 
 @dataclass(frozen=True)
 class Send:
-    """An instruction to send ``attempt`` to ``cell_id`` now; ``n_sends`` counts this one."""
+    """
+    An instruction to send ``attempt`` to ``cell_id`` now; ``n_sends`` counts this one.
+
+    ``reason`` says why an attempt is sent again ('' for its first send).
+    """
 
     cell_id: str
     attempt: object
     sent_at_s: float
     n_sends: int
+    reason: str = ''
 
 
 @dataclass(frozen=True)
@@ -70,6 +75,7 @@ class Dispatcher:
         self._n_sends = {}        # key -> sends so far
         self._current = {}        # key -> cell id of its latest send
         self._sent_to = {}        # key -> every cell id it was sent to
+        self._resend_reason = {}  # key -> why it is queued again
         self._done = set()
         self._silent = set()      # cells whose last send timed out and that have not answered
         self.counts = dict.fromkeys(ResultStatus, 0)
@@ -85,8 +91,7 @@ class Dispatcher:
         self._silent.discard(cell_id)
         send = self._cells.pop(cell_id, None)
         if send is not None and self._current.get(send[0]) == cell_id:
-            del self._current[send[0]]
-            self._queue.appendleft(send[0])
+            self._queue_again(send[0], f'cell {cell_id} left the graph')
 
     @property
     def cells(self) -> dict:
@@ -126,7 +131,8 @@ class Dispatcher:
             self._current[key] = cell_id
             self._sent_to.setdefault(key, set()).add(cell_id)
             self._n_sends[key] += 1
-            sends.append(Send(cell_id, self._open[key], now_s, self._n_sends[key]))
+            sends.append(Send(cell_id, self._open[key], now_s, self._n_sends[key],
+                              self._resend_reason.pop(key, '')))
         return sends
 
     def _free_cells(self) -> list:
@@ -168,7 +174,8 @@ class Dispatcher:
         self._done.add(key)
         if key in self._queue:
             self._queue.remove(key)
-        for name in (self._avoid, self._n_sends, self._current, self._sent_to):
+        for name in (self._avoid, self._n_sends, self._current, self._sent_to,
+                     self._resend_reason):
             name.pop(key, None)
         return self._receipt(status, attempt)
 
@@ -185,5 +192,10 @@ class Dispatcher:
             self._silent.add(cell_id)
             if key in self._open and self._current.get(key) == cell_id:
                 self._avoid.setdefault(key, set()).add(cell_id)
-                del self._current[key]
-                self._queue.appendleft(key)
+                self._queue_again(key, f'no result from cell {cell_id} in {self.timeout_s:g} s')
+
+    def _queue_again(self, key, reason):
+        """Queue an attempt in flight to be sent again first, and keep why."""
+        del self._current[key]
+        self._resend_reason[key] = reason
+        self._queue.appendleft(key)
