@@ -39,7 +39,7 @@ from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.runner import run
 from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.tasks.valve_body import valve_body_ga_parameters
+from masl_ros.tasks.presets import valve_body_ga_parameters
 
 SIZES = {'n_clans': 4, 'n_children': 5, 'n_repeats': 2, 'n_generations': 2, 'seed': 1}
 STUDY = valve_body_ga_parameters()

@@ -27,7 +27,7 @@ import numpy as np
 import pybullet
 
 from masl_ros.sim.cell import Cell, CellSettings
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_reference_genes
 
 TASK_OPTIONS = {'offset_range_m': 0.003}
 # task -> (module, reference genes function, options), imported when measured (--against runs

@@ -10,7 +10,7 @@ import pytest
 from masl_interfaces.srv import Predict
 from masl_ros.nodes import faults
 from masl_ros.nodes.graph import wait_until
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_reference_genes
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics, pytest.mark.fault]
 

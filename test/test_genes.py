@@ -7,7 +7,7 @@ import pytest
 
 from masl_ros.genes import (GeneError, LAYOUT, Primitive, sequence_bounds, stage_bounds,
                             stage_genes, STAGE_LENGTH, USED_LENGTH, validate_genes)
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_reference_genes
 
 
 def test_a_stage_is_twenty_floats_with_at_most_fifteen_used():

@@ -13,9 +13,8 @@ from masl_interfaces.srv import RunAttempt
 from masl_ros.genes import Primitive, stage_genes, STAGE_LENGTH
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
-from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
-from masl_ros.tasks.sun_gear import sun_gear_reference_genes
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import (pentagon_reference_genes, sun_gear_reference_genes,
+                                    valve_body_reference_genes)
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 RELIABLE = ReliabilityPolicy.RELIABLE

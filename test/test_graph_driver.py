@@ -25,7 +25,7 @@ from masl_ros.search.runner import resume_ga, run
 from masl_ros.search.store import TrialStore
 from masl_ros.search.verification import VerifySettings
 from masl_ros.sim.cell import Cell
-from masl_ros.tasks.valve_body import valve_body_ga_parameters
+from masl_ros.tasks.presets import valve_body_ga_parameters
 from masl_ros.trial import AttemptResult, Outcome
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]

@@ -18,7 +18,7 @@ from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import RunAttempt
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, wait_until
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_reference_genes
 
 pytestmark = pytest.mark.graph
 

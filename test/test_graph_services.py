@@ -14,7 +14,7 @@ from masl_ros.nodes.graph import synthetic_results, wait_until
 from masl_ros.nodes.model import Model
 from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.search.store import TrialStore
-from masl_ros.tasks.valve_body import random_valve_body_genes, valve_body_ga_parameters
+from masl_ros.tasks.presets import random_valve_body_genes, valve_body_ga_parameters
 from masl_ros.trial import Attempt, AttemptResult, Outcome, Trial
 
 pytestmark = pytest.mark.graph

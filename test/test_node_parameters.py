@@ -12,7 +12,7 @@ from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import InProcessGraph, local_ros_environment, ProcessGraph
 from masl_ros.nodes.model import Model
 from masl_ros.nodes.parameters import ParameterError
-from masl_ros.tasks.valve_body import valve_body_ga_parameters
+from masl_ros.tasks.presets import valve_body_ga_parameters
 
 pytestmark = pytest.mark.graph
 PARAMS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'params')

@@ -5,7 +5,7 @@ import pytest
 
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.cell import Cell, CellState
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_reference_genes
 from masl_ros.trial import Outcome
 
 

@@ -6,7 +6,7 @@ import pytest
 from masl_ros.genes import Primitive, stage_genes
 from masl_ros.sim.cell import Cell, CellSettings
 from masl_ros.sim.force_control import ForceControlSettings
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_reference_genes
 from masl_ros.trial import Outcome
 
 SETTLED_AFTER_S = 0.8

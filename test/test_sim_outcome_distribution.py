@@ -24,8 +24,7 @@ import numpy as np
 import pytest
 
 from masl_ros.sim.cell import Cell
-from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import pentagon_reference_genes, valve_body_reference_genes
 
 SEEDS = range(100)
 # task -> (reference genes, successes, mean and sd of time s, mean and sd of peak force N)

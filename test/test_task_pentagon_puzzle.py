@@ -6,7 +6,7 @@ import pytest
 from masl_ros.genes import validate_genes
 from masl_ros.sim.cell import Cell
 from masl_ros.tasks import get_task, task_names
-from masl_ros.tasks.pentagon_puzzle import pentagon_reference_genes
+from masl_ros.tasks.presets import pentagon_reference_genes
 from masl_ros.trial import Outcome
 
 RANGE_RAD = 46     # stage 2 element 6: radial search range

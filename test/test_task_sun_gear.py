@@ -9,7 +9,8 @@ import pytest
 from masl_ros.genes import validate_genes
 from masl_ros.sim.cell import Cell
 from masl_ros.tasks import get_task, task_names
-from masl_ros.tasks.sun_gear import sun_gear_reference_genes, SUN_PITCH_RAD
+from masl_ros.tasks.presets import sun_gear_reference_genes
+from masl_ros.tasks.sun_gear import SUN_PITCH_RAD
 from masl_ros.trial import Outcome
 
 SPIRAL_RADIUS_M = 6   # stage 0 element 6

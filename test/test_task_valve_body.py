@@ -5,7 +5,7 @@ import pytest
 
 from masl_ros.sim.cell import Cell
 from masl_ros.tasks import get_task, task_names
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_reference_genes
 from masl_ros.trial import Outcome
 
 OFFSET_RANGE_M = 0.003    # lateral start offset, uniform on x and y: |offset| <= 4.2 mm

@@ -11,7 +11,7 @@ from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
 from masl_ros.studies.held_out import (held_out_seeds, paired_difference, run_sequences, summarize,
                                        validate)
-from masl_ros.tasks.valve_body import valve_body_ga_parameters, valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_ga_parameters, valve_body_reference_genes
 from masl_ros.trial import AttemptResult, Outcome
 
 SCORING = Scoring(beta=1.0, t_max_s=10.0, f_max_n=50.0)

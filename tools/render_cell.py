@@ -11,8 +11,7 @@ import pybullet
 
 from masl_ros.sim.cell import Cell
 from masl_ros.sim.render import save_cell_picture
-from masl_ros.tasks.sun_gear import sun_gear_reference_genes
-from masl_ros.tasks.valve_body import valve_body_reference_genes
+from masl_ros.tasks.presets import sun_gear_reference_genes, valve_body_reference_genes
 
 # task -> (reference genes, title of the close-up)
 PICTURES = {

@@ -37,8 +37,8 @@ from masl_ros.search.runner import run
 from masl_ros.search.scoring import Scoring
 from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.tasks.valve_body import (VALVE_BODY_EVOLVED, valve_body_reference_genes,
-                                       VALVE_BODY_SIGMA0)
+from masl_ros.tasks.presets import (VALVE_BODY_EVOLVED, valve_body_reference_genes,
+                                    VALVE_BODY_SIGMA0)
 
 PAIRS = {'speed_vs_radius': ('speed_m_s', 'radius_m'),
          'speed_vs_turns': ('speed_m_s', 'turns'),

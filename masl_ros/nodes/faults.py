@@ -26,7 +26,7 @@ from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.runner import run
 from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
-from masl_ros.tasks.valve_body import valve_body_ga_parameters, valve_body_reference_genes
+from masl_ros.tasks.presets import valve_body_ga_parameters, valve_body_reference_genes
 
 # An assisted valve-body run small enough to repeat: 2 clans x (3 children + parent) x 2
 # repeats x 4 generations = 64 attempts, the model ranking from generation 1 on.

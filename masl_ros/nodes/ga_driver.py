@@ -26,7 +26,7 @@ from masl_ros.search.runner import Driver
 from masl_ros.search.store import LeaseHeld, RunConfigMismatch, StoreError, TrialStore
 from masl_ros.search.verification import VerifySettings
 from masl_ros.tasks import task_names
-from masl_ros.tasks.valve_body import valve_body_ga_parameters
+from masl_ros.tasks.presets import valve_body_ga_parameters
 from masl_ros.trial import AttemptKey
 
 AUTO = 'auto'

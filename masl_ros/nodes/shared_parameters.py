@@ -1,7 +1,7 @@
 """The parameters the GA driver and the model declare alike: the gene space and Eq. (3)."""
 
 from masl_ros.nodes.parameters import ParamSpec
-from masl_ros.tasks.valve_body import valve_body_ga_parameters
+from masl_ros.tasks.presets import valve_body_ga_parameters
 
 _STUDY = valve_body_ga_parameters()   # every node starts on the valve body's study
 

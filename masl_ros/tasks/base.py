@@ -1,71 +1,11 @@
-"""The task plug-in interface of the cell, and the registry of tasks by name."""
+"""The task plug-in interface of the cell, its start options, and the fixtures' helpers."""
 
 import abc
 import dataclasses
 import math
-import numbers
 
 import numpy as np
 import pybullet
-
-_REGISTRY = {}
-
-
-def register_task(cls):
-    """Class decorator: make ``cls`` available to :func:`get_task` under ``cls.name``."""
-    _REGISTRY[cls.name] = cls
-    return cls
-
-
-def task_names():
-    """Return the names of the registered tasks, sorted."""
-    return sorted(_REGISTRY)
-
-
-def get_task(name, **options):
-    """
-    Return a new task ``name`` built with ``options``; a bad name or option -> ValueError.
-
-    Each option must be of its default's kind: a finite number for a float, an integer for
-    an integer, a list of as many finite numbers for a tuple; the message names the option,
-    the value and what is allowed. The task checks ranges and consistency itself.
-    """
-    if name not in _REGISTRY:
-        raise ValueError(f'unknown task {name!r}; known tasks: {", ".join(task_names())}')
-    task = _REGISTRY[name]
-    defaults = {f.name: f.default for f in dataclasses.fields(task.options_type)}
-    unknown = sorted(set(options) - set(defaults))
-    if unknown:
-        raise ValueError(f'task {name!r} has no option(s) {", ".join(unknown)}; '
-                         f'its options: {", ".join(defaults)}')
-    for option, value in options.items():
-        problem = _kind_problem(value, defaults[option])
-        if problem:
-            raise ValueError(f'{option} = {value!r} is not allowed: {problem}')
-    return task(task.options_type(**{option: tuple(value) if isinstance(value, list) else value
-                                     for option, value in options.items()}))
-
-
-def _is_number(value) -> bool:
-    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(
-        value)
-
-
-def _kind_problem(value, default) -> str:
-    """Say what ``value`` must be to stand in for ``default``, or '' when it is of its kind."""
-    if isinstance(default, bool):
-        return '' if isinstance(value, bool) else f'true or false (default {default})'
-    if isinstance(default, int):
-        ok = isinstance(value, numbers.Integral) and not isinstance(value, bool)
-        return '' if ok else f'an integer (default {default})'
-    if isinstance(default, float):
-        return '' if _is_number(value) else f'a finite number (default {default:g})'
-    if isinstance(default, tuple):
-        ok = (isinstance(value, (list, tuple)) and len(value) == len(default)
-              and all(_is_number(v) for v in value))
-        return '' if ok else (f'a list of {len(default)} finite numbers (default '
-                              f'{list(default)})')
-    return ''
 
 
 def soft_contacts(client, robot, part_link, fixture_bodies, stiffness_n_m, friction):

@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pybullet
 
-from masl_ros.genes import Primitive, stage_genes
 from masl_ros.tasks.base import (check_signs, OffsetRotatedOptions, OffsetRotatedTask,
-                                 register_task, soft_contacts, tool_down_pose, tool_x_angle_rad)
+                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
 from masl_ros.tasks.box_walls import polygon_hole_boxes, static_boxes
 from masl_ros.tasks.fixtures import static_body
+from masl_ros.tasks.registry import register_task
 
 SIDES = 5
 SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
@@ -180,27 +180,3 @@ class PentagonPuzzle(OffsetRotatedTask):
         return depth_m >= self.insertion_depth_m, (
             f'piece {depth_m * 1e3:.2f} mm into the pocket, {lateral_m * 1e3:.2f} mm off its '
             f'axis, rotation {error_deg:+.1f} deg off the pocket')
-
-
-def pentagon_reference_genes(rotation_offset_rad=0.0):
-    """
-    Return a hand-written 3-stage sequence for the puzzle (the grandparent), 60 floats.
-
-    Stage 0, linear move: 0.5 mm toward the housing while rotating by
-    ``rotation_offset_rad`` (the learned start correction; none by default). Stage 1,
-    spiral at 5 N into the lip (3 mm: the remaining 0.5 mm gap plus 2.5 mm down the 3 mm
-    lip). Stage 2, radial search at 5 N, +-0.3 rad at 1 rad/s, 3 sweeps, no hopping,
-    until 1.5 mm further (1 mm into the pocket).
-    """
-    return np.concatenate([
-        stage_genes(Primitive.LINEAR_MOVE, stop_force_n=2.0, timeout_s=2.0,
-                    force_limit_n=30.0, torque_limit_nm=3.0, direction_z=1.0,
-                    distance_m=0.0005, speed_m_s=0.01, rotation_rad=rotation_offset_rad),
-        stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=10.0,
-                    force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.003,
-                    radius_m=0.004, speed_m_s=0.02, turns=4.0),
-        stage_genes(Primitive.RADIAL_SEARCH, force_n=5.0, timeout_s=10.0,
-                    force_limit_n=60.0, torque_limit_nm=5.0, depth_m=0.0015,
-                    range_rad=0.6, speed_rad_s=1.0, hop_amplitude_m=0.0,
-                    hop_frequency_hz=0.0, sweeps=3.0),
-    ])

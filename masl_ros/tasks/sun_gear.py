@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pybullet
 
-from masl_ros.genes import Primitive, stage_genes
 from masl_ros.tasks.base import (check_signs, OffsetRotatedOptions, OffsetRotatedTask,
-                                 register_task, soft_contacts, tool_down_pose, tool_x_angle_rad)
+                                 soft_contacts, tool_down_pose, tool_x_angle_rad)
 from masl_ros.tasks.box_walls import Box, polygon_hole_boxes, static_boxes
+from masl_ros.tasks.registry import register_task
 
 SUN_TEETH = 31                 # the paper's sun gear
 PLANET_TEETH = 15              # a hub and 15 teeth: pybullet's 16 shapes of one compound
@@ -243,25 +243,3 @@ class SunGear(OffsetRotatedTask):
         return depth_m >= self.insertion_depth_m, (
             f'sun {depth_m * 1e3:.2f} mm into the planets, {lateral_m * 1e3:.2f} mm off the '
             f'axis; planets turned {turned} deg')
-
-
-def sun_gear_reference_genes():
-    """
-    Return a hand-written 2-stage sequence for the sun gear (the grandparent), 40 floats.
-
-    Stage 0, spiral at 5 N into the hub's opening: 2.5 mm (the 1 mm gap plus 1.5 mm of the
-    2 mm hub), radius 2 mm (the start offsets reach 1.41 mm) in 8 turns (0.25 mm pitch,
-    under the opening's 0.6 mm clearance) at 10 mm/s. Stage 1, rotational search at 5 N,
-    +-0.125 rad (more than half a tooth pitch, 0.101 rad, either way) at 0.5 rad/s,
-    3 sweeps, no hopping, until 2.5 mm further (the 0.8 mm left to the planets plus
-    1.7 mm into the mesh).
-    """
-    return np.concatenate([
-        stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=10.0,
-                    force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.0025,
-                    radius_m=0.002, speed_m_s=0.01, turns=8.0),
-        stage_genes(Primitive.RADIAL_SEARCH, force_n=5.0, timeout_s=10.0,
-                    force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.0025,
-                    range_rad=0.25, speed_rad_s=0.5, hop_amplitude_m=0.0,
-                    hop_frequency_hz=0.0, sweeps=3.0),
-    ])

@@ -4,9 +4,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from masl_ros.genes import Primitive, sequence_bounds, stage_genes, STAGE_LENGTH
-from masl_ros.tasks.base import register_task, soft_contacts, Task, tool_down_pose
+from masl_ros.tasks.base import soft_contacts, Task, tool_down_pose
 from masl_ros.tasks.fixtures import holed_plate
+from masl_ros.tasks.registry import register_task
 
 
 @dataclass(frozen=True)
@@ -118,37 +118,3 @@ class ValveBody(Task):
         assembled = depth_m >= self.insertion_depth_m and lateral_m < self.hole_radius_m
         return assembled, f'plug tip {depth_m * 1e3:.2f} mm deep, {lateral_m * 1e3:.2f} mm ' \
                           f'off the hole axis'
-
-
-def valve_body_reference_genes():
-    """Return a hand-tuned one-stage spiral search for the valve body (the grandparent)."""
-    return stage_genes(Primitive.SPIRAL_SEARCH, force_n=5.0, timeout_s=10.0,
-                       force_limit_n=60.0, torque_limit_nm=3.0, depth_m=0.003,
-                       radius_m=0.006, speed_m_s=0.02, turns=6.0)
-
-
-# Valve body (Fig. 3-4): one spiral stage; force, radius, speed and turns evolve.
-VALVE_BODY_EVOLVED = {'force_n': 1, 'radius_m': 6, 'speed_m_s': 7, 'turns': 8}
-VALVE_BODY_SIGMA0 = {'force_n': 3.0, 'radius_m': 0.002, 'speed_m_s': 0.005, 'turns': 1.5}
-
-
-def valve_body_ga_parameters() -> dict:
-    """Return the GA's gene vectors for the valve-body study (names as in GAConfig)."""
-    lo, hi = sequence_bounds([Primitive.SPIRAL_SEARCH])
-    mutable = np.zeros(STAGE_LENGTH, dtype=bool)
-    sigma0 = np.zeros(STAGE_LENGTH)
-    for name, index in VALVE_BODY_EVOLVED.items():
-        mutable[index] = True
-        sigma0[index] = VALVE_BODY_SIGMA0[name]
-    return {'lo': lo, 'hi': hi, 'mutable': mutable, 'sigma0': sigma0,
-            'grandparent': valve_body_reference_genes()}
-
-
-def random_valve_body_genes(rng: np.random.Generator, n: int) -> np.ndarray:
-    """Return ``n`` valid valve-body sequences: the grandparent with its evolved genes redrawn."""
-    study = valve_body_ga_parameters()
-    genes = np.tile(study['grandparent'], (n, 1))
-    mutable = study['mutable']
-    genes[:, mutable] = rng.uniform(study['lo'][mutable], study['hi'][mutable],
-                                    size=(n, int(mutable.sum())))
-    return genes
