@@ -13,6 +13,7 @@ import contextlib
 import threading
 
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
 
@@ -32,8 +33,14 @@ class SpinThread:
         return cls(executor, node.get_name())
 
     def _spin(self) -> None:
-        with contextlib.suppress(ExternalShutdownException):
-            self.executor.spin()
+        try:
+            with contextlib.suppress(ExternalShutdownException):
+                self.executor.spin()
+        except _rclpy.RCLError:
+            # A SIGINT's shutdown can land between the executor's check of its context and
+            # its next wait set ("the given context is not valid"): that is a shutdown too.
+            if self.executor.context.ok():
+                raise
 
     def close(self, timeout_s: float = 5.0) -> None:
         """Stop spinning once the callback under way has returned; the nodes stay their owners'."""
