@@ -28,6 +28,7 @@ setup(
             'ga_driver = masl_ros.nodes.ga_driver:main',
             'controller = masl_ros.nodes.controller:main',
             'model = masl_ros.nodes.model:main',
+            'study = masl_ros.studies.__main__:main',
         ],
     },
 )

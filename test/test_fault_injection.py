@@ -10,6 +10,7 @@ import pytest
 from masl_interfaces.srv import Predict
 from masl_ros.nodes import faults
 from masl_ros.nodes.graph import wait_until
+from masl_ros.search.store import TrialStore
 from masl_ros.tasks.valve_body import valve_body_reference_genes
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics, pytest.mark.fault]
@@ -55,6 +56,6 @@ def test_malformed_input_and_bursts_are_refused_with_reasons_and_leave_the_run_u
     assert answer.success, answer.message
     assert faults.store_problems(path, 'fuzzed', {}) == []
     stored_elsewhere = "SELECT COUNT(*) FROM attempts WHERE run_id != 'fuzzed' OR cell_id = ?"
-    assert faults.read_store(path, stored_elsewhere, 'intruder') == [(0,)]
+    assert TrialStore.inspect(path, stored_elsewhere, 'intruder') == [(0,)]
     direct = faults.direct_record(str(tmp_path / 'direct.db'), 'fuzzed', UNASSISTED_RUN)
     assert faults.run_record(path, 'fuzzed') == direct

@@ -9,7 +9,8 @@ import pytest
 
 from masl_ros.nodes.graph import local_ros_environment, ProcessGraph
 
-EXECUTABLES = ('controller', 'ga_driver', 'model')
+NODES = ('controller', 'ga_driver', 'model')
+EXECUTABLES = NODES + ('study',)
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -35,13 +36,27 @@ def test_each_executable_is_installed_where_ros2_run_looks(executable):
     assert os.access(path, os.X_OK)
 
 
-@pytest.mark.parametrize('executable', EXECUTABLES)
-def test_each_executable_runs_and_refuses_an_unknown_parameter(executable, ros_domain):
+@pytest.mark.parametrize('executable', NODES)
+def test_each_node_executable_runs_and_refuses_an_unknown_parameter(executable, ros_domain):
     done = subprocess.run(
         [ProcessGraph.executable(executable), '--ros-args', '-p', 'no_such_parameter:=1'],
         env=local_ros_environment(ros_domain), capture_output=True, text=True, timeout=60)
     assert done.returncode == 2, done.stderr
     assert 'no_such_parameter: unknown parameter' in done.stderr
+
+
+def test_the_study_executable_lists_every_study_and_refuses_an_unknown_one():
+    from masl_ros.studies.__main__ import STUDIES
+    study = ProcessGraph.executable('study')
+    listed = subprocess.run([study, '--help'], capture_output=True, text=True, timeout=60)
+    assert listed.returncode == 0, listed.stderr
+    assert listed.stdout.startswith('usage: study ')
+    for name, (_, line) in STUDIES.items():
+        assert f'{name:<10}{line}' in listed.stdout
+    refused = subprocess.run([study, 'no_such_study'], capture_output=True, text=True,
+                             timeout=60)
+    assert refused.returncode == 2
+    assert f"unknown study 'no_such_study'; allowed: {', '.join(STUDIES)}" in refused.stderr
 
 
 def test_the_interfaces_import_from_a_fresh_process_started_in_the_prefix():

@@ -14,7 +14,7 @@ import pytest
 from masl_ros.search.ga import ClanGA
 from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.store import RunConfigMismatch, TrialStore
-from masl_ros.trial import Attempt, AttemptResult, Outcome, Trial
+from masl_ros.trial import Attempt, AttemptResult, CHILD, Outcome, PARENT, Trial
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = GAConfig(lo=[0.0, -1.0], hi=[1.0, 1.0], mutable=[True, True], sigma0=[0.1, 0.2],
@@ -186,3 +186,44 @@ def test_the_task_of_a_run_is_kept_with_it(tmp_path):
     with TrialStore(tmp_path / 'trials.db') as store:
         store.open_run('r', {'k': 1}, task='pentagon_puzzle')
         assert (store.run_task('r'), store.run_task('other')) == ('pentagon_puzzle', None)
+
+
+def test_origins_count_the_planned_trials_of_a_role_by_generation_and_origin(store):
+    plan = [Trial(f'g{g}-c0-m{m}', g, 0, m, [0.5, 0.0], origin)
+            for g, m, origin in ((0, 0, PARENT), (0, 1, 'random'), (0, 2, 'random'),
+                                 (1, 0, PARENT), (1, 1, 'model'), (1, 2, 'random'))]
+    store.save_plan('run', plan)
+    assert store.origins('run', CHILD) == {0: {'random': 2}, 1: {'model': 1, 'random': 1}}
+    assert store.origins('run', PARENT) == {0: {PARENT: 1}, 1: {PARENT: 1}}
+    assert store.origins('other run', CHILD) == {}
+
+
+def test_the_attempt_table_holds_the_named_columns_in_plan_order(store):
+    for attempt in reversed(attempts()[:6]):   # committed last to first
+        store.record(attempt, RESULT, 0.875, 'cell_a')
+    rows = store.attempt_table('run', ('trial_id', 'repeat', 'outcome_name', 'cell_id'))
+    expected = sorted((a.trial.generation, a.trial.clan, a.trial.member, a.repeat,
+                       a.trial_id) for a in attempts()[:6])
+    assert rows == [(trial_id, repeat, 'SUCCESS', 'cell_a')
+                    for *_, repeat, trial_id in expected]
+
+
+@pytest.mark.parametrize('columns', [('trial_id', 'no_such_column'), ()])
+def test_the_attempt_table_refuses_a_column_the_attempts_table_lacks(store, columns):
+    with pytest.raises(ValueError, match=r'give one or more columns of the attempts table.*'
+                                         r"allowed: \['run_id', 'trial_id'"):
+        store.attempt_table('run', columns)
+
+
+def test_inspect_reads_a_store_read_only_and_finds_nothing_before_it_exists(tmp_path):
+    path = str(tmp_path / 'trials.db')
+    count = 'SELECT COUNT(*) FROM attempts WHERE run_id = ?'
+    assert TrialStore.inspect(path, count, 'run') == []
+    assert not os.path.exists(path)   # not created by looking
+    with TrialStore(path) as store:
+        store.open_run('run', CONFIG.to_dict())
+        store.record(attempts()[0], RESULT, 0.875)
+        assert TrialStore.inspect(path, count, 'run') == [(1,)]
+        assert TrialStore.inspect(path, 'PRAGMA integrity_check') == [('ok',)]
+        assert TrialStore.inspect(path, 'DELETE FROM attempts') == []   # refused: read only
+    assert TrialStore.inspect(path, count, 'run') == [(1,)]

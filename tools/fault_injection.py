@@ -23,6 +23,7 @@ import numpy as np
 from masl_ros.nodes import faults
 from masl_ros.nodes.graph import (InProcessGraph, local_ros_environment, ProcessGraph,
                                   reserved_domain, wait_until)
+from masl_ros.search.store import TrialStore
 
 
 FUZZED_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 3, 'seed': 11,
@@ -51,7 +52,7 @@ def _fuzz(processes: ProcessGraph, local: InProcessGraph, folder: str, args, rng
         'rss growth MiB': {n: round(faults.rss_mib(p.pid) - memory[n], 1)
                            for n, p in processes.processes.items() if n in memory},
         'store': faults.store_problems(path, 'fuzzed', {}),
-        'stored from fuzz': faults.read_store(
+        'stored from fuzz': TrialStore.inspect(
             path, "SELECT COUNT(*) FROM attempts WHERE cell_id = 'intruder' OR run_id IN "
                   "('fuzz', 'burst')")[0][0],
         'identical': faults.run_record(path, 'fuzzed') == faults.direct_record(

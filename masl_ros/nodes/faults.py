@@ -11,7 +11,6 @@ from dataclasses import dataclass, field
 import math
 import os
 import signal
-import sqlite3
 import time
 from typing import Callable, Dict, List
 
@@ -42,24 +41,15 @@ _ATTEMPTS = ('SELECT trial_id, repeat, genes_json, seed, outcome, time_s, mean_f
              'peak_force_n, score FROM attempts WHERE run_id = ? ORDER BY trial_id, repeat')
 
 
-def read_store(path: str, query: str, *arguments) -> list:
-    """Run ``query`` on the store read-only; [] when it has no file or no schema yet."""
-    try:
-        with sqlite3.connect(f'file:{path}?mode=ro', uri=True) as db:
-            return db.execute(query, arguments).fetchall()
-    except sqlite3.OperationalError:   # no file or no schema yet
-        return []
-
-
 def committed_rows(path: str, run_id: str) -> Dict[tuple, tuple]:
     """Return every committed attempt row of ``run_id``, all columns, by key."""
-    rows = read_store(path, 'SELECT * FROM attempts WHERE run_id = ?', run_id)
+    rows = TrialStore.inspect(path, 'SELECT * FROM attempts WHERE run_id = ?', run_id)
     return {row[:3]: row for row in rows}
 
 
 def run_record(path: str, run_id: str) -> tuple:
     """Return ``(plan, attempts)``: what an uninterrupted run must match exactly."""
-    return read_store(path, _PLAN, run_id), read_store(path, _ATTEMPTS, run_id)
+    return TrialStore.inspect(path, _PLAN, run_id), TrialStore.inspect(path, _ATTEMPTS, run_id)
 
 
 def direct_record(path: str, run_id: str, overrides: dict) -> tuple:
@@ -82,11 +72,12 @@ def direct_record(path: str, run_id: str, overrides: dict) -> tuple:
 def store_problems(path: str, run_id: str, before: Dict[tuple, tuple]) -> List[str]:
     """Say what is wrong with the store: integrity, a key twice, a committed row changed."""
     problems = []
-    integrity = read_store(path, 'PRAGMA integrity_check')
+    integrity = TrialStore.inspect(path, 'PRAGMA integrity_check')
     if integrity != [('ok',)]:
         problems.append(f'integrity_check: {integrity[:3]}')
-    twice = read_store(path, 'SELECT trial_id, repeat, COUNT(*) FROM attempts WHERE '
-                             'run_id = ? GROUP BY trial_id, repeat HAVING COUNT(*) > 1', run_id)
+    twice = TrialStore.inspect(path, 'SELECT trial_id, repeat, COUNT(*) FROM attempts WHERE '
+                                     'run_id = ? GROUP BY trial_id, repeat HAVING COUNT(*) > 1',
+                               run_id)
     if twice:
         problems.append(f'{len(twice)} keys stored more than once, e.g. {twice[0]}')
     after = committed_rows(path, run_id)

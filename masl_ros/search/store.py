@@ -5,6 +5,7 @@ An attempt is committed before it counts towards a GA decision; inserts are idem
 on (run_id, trial_id, repeat). The schema is documented in ``docs/store.md``.
 """
 
+from contextlib import closing
 from dataclasses import dataclass
 import json
 import logging
@@ -506,6 +507,54 @@ class TrialStore:
         with self._lock:
             return self._db.execute('SELECT COUNT(*) FROM attempts WHERE run_id = ?',
                                     (run_id,)).fetchone()[0]
+
+    def origins(self, run_id: str, role: str) -> dict:
+        """
+        Count the planned trials of ``run_id`` in ``role`` by generation and origin.
+
+        Returns ``{generation: {origin: count}}``, generations ascending, origins sorted;
+        e.g. how many of each generation's children the model proposed.
+        """
+        with self._lock:
+            rows = self._db.execute(
+                'SELECT generation, origin, COUNT(*) FROM trials WHERE run_id = ? AND role = ? '
+                'GROUP BY generation, origin', (run_id, role)).fetchall()
+        counts = {}
+        for generation, origin, n in rows:
+            counts.setdefault(generation, {})[origin] = n
+        return counts
+
+    def attempt_table(self, run_id: str, columns) -> list:
+        """
+        Return the ``columns`` of every committed attempt of ``run_id`` as tuples, in plan order.
+
+        Plan order is generation, clan, member, repeat; ``columns`` are names of the attempts
+        table (``docs/store.md``): a name that is not one raises ValueError naming the allowed.
+        """
+        allowed = _ATTEMPT_COLUMNS.split(', ')
+        unknown = [c for c in columns if c not in allowed]
+        if unknown or not columns:
+            raise ValueError(f'{list(columns)}: give one or more columns of the attempts table '
+                             f'(not {unknown}); allowed: {allowed}')
+        with self._lock:
+            return self._db.execute(
+                f'SELECT {", ".join(columns)} FROM attempts WHERE run_id = ? '
+                'ORDER BY generation, clan, member, repeat', (run_id,)).fetchall()
+
+    @staticmethod
+    def inspect(path: str, query: str, *arguments) -> list:
+        """
+        Run ``query`` on the store file at ``path`` read only, without opening a TrialStore.
+
+        For a check from outside of a store another process writes (a fault campaign): no
+        schema is created, nothing is written, and a file or schema not there yet gives [].
+        """
+        uri = pathlib.Path(path).absolute().as_uri() + '?mode=ro'
+        try:
+            with closing(sqlite3.connect(uri, uri=True)) as db:
+                return db.execute(query, arguments).fetchall()
+        except sqlite3.OperationalError:   # no file or no schema yet
+            return []
 
     def attempts(self, run_id: str) -> list:
         """Return every committed attempt of ``run_id`` (for resume), in commit order."""

@@ -1,5 +1,5 @@
 """
-Validate stored GA runs on held-out start offsets: grandparent vs each clan's final parent.
+The validate study: stored GA runs on held-out start offsets, grandparent vs each clan's parent.
 
 Reads each run's config from the trial store, replays it (read only) to find each clan's
 current parent, runs the grandparent and those parents on the same ``--seeds`` held-out
@@ -7,12 +7,11 @@ seeds (``masl_ros.studies.held_out.held_out_seeds``) on one in-process ``Cell``,
 markdown table per run; for several runs also one row per run across them. ``--json``
 also writes the numbers (per-seed times included).
 
-    .venv/bin/python tools/validate_run.py /tmp/study.db valve_body_reduced --seeds 40
+    .venv/bin/python -m masl_ros.studies validate /tmp/study.db valve_body_reduced --seeds 40
 """
 
 import argparse
 import json
-import sys
 
 import numpy as np
 
@@ -86,9 +85,9 @@ SUMMARY_HEADER = ('| run | start offsets | grandparent (success) | GA best clan 
                   '|:----------------------------------------------------:|')
 
 
-def main(argv=None) -> int:
+def main(argv=None, prog=None) -> int:
     """Validate the runs, print a table per run and, for several, one across them."""
-    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split('\n\n')[0])
     parser.add_argument('store', help='SQLite trial store')
     parser.add_argument('run_ids', nargs='+', metavar='run_id', help='run(s) to validate')
     parser.add_argument('--seeds', type=int, default=40, help='held-out seeds (default 40)')
@@ -132,7 +131,3 @@ def main(argv=None) -> int:
                                in zip(sequences.labels, sequences.ga_time_s, validations)]}
                 for (run_id, sequences), validations in zip(runs, validated)]}, out, indent=1)
     return 0
-
-
-if __name__ == '__main__':
-    sys.exit(main())

@@ -1,15 +1,15 @@
 """
-Run an unassisted study parameter file directly on the core: one in-process ``Cell``, no ROS.
+The direct study: an unassisted study parameter file run on the core, one ``Cell``, no ROS.
 
 The GA numbers come from the file's ``/**`` and ``ga_driver:`` sections (as the
 ``ga_driver`` node reads them); ``--seed`` replaces the file's seed and the run is stored
 as ``<run_id>_s<seed>`` in ``--store``. An interrupted run resumes from the store.
 
-    .venv/bin/python tools/run_study_direct.py params/valve_body_reduced.yaml --seed 1 --store s.db
+    .venv/bin/python -m masl_ros.studies direct params/valve_body_reduced.yaml --seed 1 \
+        --store s.db
 """
 
 import argparse
-import sys
 import time
 
 import yaml
@@ -38,16 +38,16 @@ def study_parameters(path: str) -> dict:
 def ga_config(params: dict, seed: int) -> GAConfig:
     """Build the GAConfig of a study's parameters with ``seed``; refuse an assisted study."""
     if params.get('assist', 'none') != 'none':
-        raise ValueError(f'assist is {params["assist"]!r}; this tool runs unassisted '
-                         f'studies only (assist: none)')
+        raise ValueError(f'assist is {params["assist"]!r}; the direct study runs '
+                         f'unassisted studies only (assist: none)')
     values = {RENAMED.get(k, k): v for k, v in params.items() if RENAMED.get(k, k) in GA_FIELDS}
     values['seed'] = seed
     return GAConfig(**values)
 
 
-def main(argv=None) -> int:
+def main(argv=None, prog=None) -> int:
     """Run one study seed to the end and print one line per generation."""
-    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split('\n\n')[0])
     parser.add_argument('params', help='study parameter file (params/*.yaml)')
     parser.add_argument('--seed', type=int, required=True, help='run seed')
     parser.add_argument('--store', required=True, help='SQLite trial store')
@@ -74,7 +74,3 @@ def main(argv=None) -> int:
     print(f'{run_id}: {outcome.evaluated} attempts evaluated, {outcome.replayed} replayed, '
           f'{time.monotonic() - started:.0f} s wall')
     return 0
-
-
-if __name__ == '__main__':
-    sys.exit(main())
