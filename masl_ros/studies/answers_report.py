@@ -10,6 +10,7 @@ from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.store import TrialStore
 from masl_ros.studies.answers_plots import plot, plot_comparison, plot_generations
 from masl_ros.studies.answers_runs import held_out, HELD_OUT_ROOT, QUALITY_FIELDS
+from masl_ros.studies.files import dump_json, load_json
 from masl_ros.studies.held_out import paired_difference, summarize
 from masl_ros.trial import CHILD
 
@@ -40,7 +41,7 @@ def report(work, study, out, n_seeds, arms, n_jobs=2):
     for arm in arms:
         for name in sorted(os.listdir(work)):
             if name.startswith(f'{study}_{arm}_s') and name.endswith('.json'):
-                records.append(json.load(open(os.path.join(work, name))))
+                records.append(load_json(os.path.join(work, name)))
     cache = held_out(work, study, records, n_seeds, n_jobs)
     os.makedirs(out, exist_ok=True)
     summary = {'study': study, 'held_out_seeds': n_seeds, 'held_out_root': HELD_OUT_ROOT,
@@ -76,8 +77,7 @@ def report(work, study, out, n_seeds, arms, n_jobs=2):
                           for p in r['verification_points']]
         entry['ga_curve'] = r['ga_curve']
         summary['runs'].append(entry)
-    with open(os.path.join(out, f'{study}_summary.json'), 'w') as f:
-        json.dump(summary, f, indent=1)
+    dump_json(os.path.join(out, f'{study}_summary.json'), summary)
     print_tables(summary, arms)
     print_progress(summary, arms)
     plot(summary, arms, os.path.join(out, f'{study}.png'))
@@ -95,7 +95,7 @@ def generation_table(work, study, out, arms):
     whose mean time is at or below the unassisted children's mean of that generation.
     """
     rows = {}
-    records = [json.load(open(os.path.join(work, n))) for n in sorted(os.listdir(work))
+    records = [load_json(os.path.join(work, n)) for n in sorted(os.listdir(work))
                if n.startswith(f'{study}_') and n.endswith('.json') and 'held_out' not in n]
     for arm, rs in _runs_by_arm([r for r in records if r.get('study') == study], arms):
         for r in rs:
@@ -141,8 +141,7 @@ def generation_table(work, study, out, arms):
               f"{t['children_time_s']:.2f} | {t['children_success']:.0%} | "
               f"{t['fitness']:.2f} | {t['horizontal_score']:.2f} | {t['frequency_score']:.2f} | "
               f"{t['quality']:.2f} | {share} |")
-    with open(os.path.join(out, f'{study}_generations.json'), 'w') as f:
-        json.dump(table, f, indent=1)
+    dump_json(os.path.join(out, f'{study}_generations.json'), table)
     plot_generations(study, table, arms, os.path.join(out, f'{study}_generations.png'))
     return table
 
@@ -158,7 +157,7 @@ def compare(work, task, out, n_seeds, arms, n_jobs=2):
         reference = {r['seed']: r for r in by_arm.get(REFERENCE_ARM, [])}
         for arm, rs in by_arm.items():
             scoring = GAConfig.from_dict(
-                json.load(open(os.path.join(work, f"{rs[0]['run_id']}.json")))['config']).scoring
+                load_json(os.path.join(work, f"{rs[0]['run_id']}.json"))['config']).scoring
             versus = [paired_difference(_validation(cache, r['answer_genes'], scoring)[0],
                                         _validation(cache, reference[r['seed']]['answer_genes'],
                                                     scoring)[0])
@@ -182,8 +181,7 @@ def compare(work, task, out, n_seeds, arms, n_jobs=2):
                 'worse_than_reference': sum(d > 2 * se for d, se in versus),
                 'grandparent_time_s': rs[0]['grandparent']['expected_time_s'],
                 'self_estimate_s': float(np.mean([r['ga_self_estimate_s'] for r in rs]))})
-    with open(os.path.join(out, f'{task}_compare.json'), 'w') as f:
-        json.dump(rows, f, indent=1)
+    dump_json(os.path.join(out, f'{task}_compare.json'), rows)
     print_comparison(rows)
     plot_comparison(task, rows, arms, os.path.join(out, f'{task}_compare.png'))
     return rows

@@ -26,7 +26,7 @@ from masl_ros.search.store import TrialStore
 from masl_ros.search.verification import VerifySettings
 from masl_ros.sim.cell import Cell
 from masl_ros.studies.direct import ga_config, study_parameters
-from masl_ros.studies.files import params_path
+from masl_ros.studies.files import dump_json, load_json, params_path
 from masl_ros.studies.held_out import held_out_seeds
 
 # The studies: a parameter file, the verification schedule and the model's hidden layer.
@@ -171,8 +171,7 @@ def run_one(job):
             record['quality_curve'] = quality_curve
     cell.close()
     record['wall_s'] = time.monotonic() - started
-    with open(path, 'w') as f:
-        json.dump(record, f, indent=1)
+    dump_json(path, record)
     return path
 
 
@@ -220,7 +219,7 @@ def run_record(store, run_id, outcome, config, assist, study, arm, seed):
 def held_out(work, study, records, n_seeds, n_jobs=2):
     """Validate every distinct answer of the records on the held-out bank; cache by genes."""
     cache_path = _held_out_path(work, study, n_seeds)
-    cache = json.load(open(cache_path)) if os.path.exists(cache_path) else {}
+    cache = load_json(cache_path) if os.path.exists(cache_path) else {}
     params = study_parameters(params_path(STUDIES[study]['params']))
     seeds = held_out_seeds(n_seeds, root=HELD_OUT_ROOT)
     wanted = {json.dumps(r['config']['grandparent']) for r in records}

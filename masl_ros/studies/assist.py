@@ -36,9 +36,8 @@ import numpy as np
 from masl_interfaces.srv import GetQuality
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
 from masl_ros.search.store import TrialStore
-from masl_ros.studies.assist_report import (arm_study, ARMS, record_of_store, report,
-                                            run_params, study_params, validate_held_out,
-                                            write_attempts)
+from masl_ros.studies.assist_report import (arm_study, ARMS, report, run_params,
+                                            study_params, validate_held_out, write_run)
 
 QUALITY_FIELDS = ('n_samples', 'n_sequences', 'fit_error', 'natural_variance', 'fitness',
                   'potential_improvement', 'horizontal_score', 'smoothness_error',
@@ -89,14 +88,9 @@ def run_arm(arm: str, seed: int, out: str, work_dir: str, n_cells: int, override
             committed = store.count(run_id)
         quality = _quality(probe, run_id, committed)
         model_state = dict(diagnostics)
-    record = record_of_store(store_path, run_id)
-    record.update(arm=arm, seed=seed, params=study_file, overrides={**arm_overrides, **overrides},
-                  task=task, wall_s=wall_s,
-                  n_cells=n_cells, final_quality=quality, model_diagnostics=model_state)
-    write_attempts(store_path, run_id, os.path.join(out, name + '.csv'))
-    with open(os.path.join(out, name + '.json'), 'w') as f:
-        json.dump(record, f, indent=1)
-    return record
+    return write_run(out, name, store_path, run_id, arm=arm, seed=seed, params=study_file,
+                     overrides={**arm_overrides, **overrides}, task=task, wall_s=wall_s,
+                     n_cells=n_cells, final_quality=quality, model_diagnostics=model_state)
 
 
 def _controllers(node) -> list:

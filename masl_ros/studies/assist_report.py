@@ -6,7 +6,6 @@ held-out bank and summarised per arm into ``summary.json`` and the PNG.
 """
 
 import csv
-import json
 import os
 
 import numpy as np
@@ -17,7 +16,7 @@ from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.plots import best_clan_time_s, plot_learning_curves
 from masl_ros.search.runner import resume_ga
 from masl_ros.search.store import TrialStore
-from masl_ros.studies.files import params_path
+from masl_ros.studies.files import dump_json, load_json, params_path
 from masl_ros.studies.held_out import held_out_seeds, paired_difference, run_sequences, validate
 from masl_ros.trial import CHILD
 
@@ -104,6 +103,21 @@ def write_attempts(store_path: str, run_id: str, path: str) -> None:
         writer.writerows(rows)
 
 
+def write_run(out: str, name: str, store_path: str, run_id: str, **facts) -> dict:
+    """
+    Write a finished run's files: ``<out>/<name>.json`` and ``<out>/<name>.csv``.
+
+    The JSON is the record replayed from the store (``record_of_store``) with ``facts``
+    (arm, seed, the model's final quality, ...) after it; the CSV holds every attempt.
+    Returns the record.
+    """
+    record = record_of_store(store_path, run_id)
+    record.update(facts)
+    write_attempts(store_path, run_id, os.path.join(out, name + '.csv'))
+    dump_json(os.path.join(out, name + '.json'), record)
+    return record
+
+
 def validate_held_out(out: str, work_dir: str, n_seeds: int, root: int) -> None:
     """
     Validate every run's final parents and the grandparent on the held-out bank ``root``.
@@ -120,8 +134,7 @@ def validate_held_out(out: str, work_dir: str, n_seeds: int, root: int) -> None:
     files = sorted(f for f in os.listdir(out) if f.endswith('.json') and '_seed' in f)
     tasks = set()
     for file in files:
-        with open(os.path.join(out, file)) as f:
-            run_id = json.load(f)['run_id']
+        run_id = load_json(os.path.join(out, file))['run_id']
         with TrialStore(os.path.join(work_dir, file[:-len('.json')], 'trials.db')) as store:
             tasks.add(store.run_task(run_id))
     if len(tasks) != 1:
@@ -132,8 +145,7 @@ def validate_held_out(out: str, work_dir: str, n_seeds: int, root: int) -> None:
         grandparent = None
         for file in files:
             path = os.path.join(out, file)
-            with open(path) as f:
-                record = json.load(f)
+            record = load_json(path)
             with TrialStore(os.path.join(work_dir, file[:-len('.json')], 'trials.db')) as store:
                 sequences = run_sequences(store, record['run_id'])
             if not np.array_equal(sequences.genes[1 + sequences.best_clan], record['best_genes']):
@@ -147,13 +159,12 @@ def validate_held_out(out: str, work_dir: str, n_seeds: int, root: int) -> None:
                 parents=[dict(v.to_dict(), ga_time_s=t, minus_grandparent_s=list(
                     paired_difference(v, grandparent)))
                     for v, t in zip(parents, sequences.ga_time_s[1:])])
-            with open(path, 'w') as f:
-                json.dump(record, f, indent=1)
+            dump_json(path, record)
             best = parents[sequences.best_clan]
             print(f'{file}: held-out {best.expected_time_s:.2f} s, '
                   f'{best.success_rate:.0%} success', flush=True)
-        with open(os.path.join(out, 'grandparent_held_out.json'), 'w') as f:
-            json.dump(dict(bank, **grandparent.to_dict()), f, indent=1)
+        dump_json(os.path.join(out, 'grandparent_held_out.json'),
+                  dict(bank, **grandparent.to_dict()))
     finally:
         cell.close()
 
@@ -179,8 +190,7 @@ def report(out: str, png: str, title: str = 'valve body') -> dict:
     for arm in ARMS:
         for file in sorted(os.listdir(out)):
             if file.startswith(arm + '_seed') and file.endswith('.json'):
-                with open(os.path.join(out, file)) as f:
-                    record = json.load(f)
+                record = load_json(os.path.join(out, file))
                 records.setdefault(arm, {})[record['seed']] = record
     seeds = sorted(set.intersection(*(set(r) for r in records.values())))
     summary = {'seeds': seeds, 'arms': {}}
@@ -221,6 +231,5 @@ def report(out: str, png: str, title: str = 'valve body') -> dict:
     plot_learning_curves(curves, png, grandparent_s,
                          f'{title}, {len(seeds)} seeds per arm (mean, min-max band)',
                          reference_label='grandparent')
-    with open(os.path.join(out, 'summary.json'), 'w') as f:
-        json.dump(summary, f, indent=1)
+    dump_json(os.path.join(out, 'summary.json'), summary)
     return summary

@@ -35,7 +35,8 @@ def _check_settings(out: str, current: dict) -> None:
     path = os.path.join(out, 'settings.json')
     if os.path.exists(path):
         stored = load_json(path)
-        if stored != json.loads(json.dumps(current)):
+        current = json.loads(json.dumps(current))   # as stored: tuples are lists
+        if stored != current:
             changed = sorted(k for k in current if stored.get(k) != current[k])
             raise SystemExit(f'{out} holds results of other settings (differ in {changed}); '
                              f'use another --out or remove it')
