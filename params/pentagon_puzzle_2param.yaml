@@ -4,7 +4,7 @@
 # Used by: ga_driver and model (a section each, shared keys under /** at the end), e.g.
 #   ros2 run masl_ros ga_driver --ros-args --params-file <share>/params/pentagon_puzzle_2param.yaml
 #   ros2 run masl_ros model --ros-args --params-file <share>/params/pentagon_puzzle_2param.yaml
-# or without ROS: .venv/bin/python tools/run_study_direct.py params/pentagon_puzzle_2param.yaml --seed 1 --store s.db
+# or without ROS: .venv/bin/python -m masl_ros.studies direct params/pentagon_puzzle_2param.yaml --seed 1 --store s.db
 # The assisted arm is the same file with -p assist:=model_ranked (10 of candidate_pool children
 # evaluated after warmup_generations; the paper's network for this study had 10 hidden neurons).
 # Genes: 3 stages, 60 floats (docs/genes.md): stage 0 linear move (0.5 mm, no rotation), stage 1

@@ -5,7 +5,7 @@
 # Used by: ga_driver and model (a section each, shared keys under /** at the end), e.g.
 #   ros2 run masl_ros ga_driver --ros-args --params-file <share>/params/pentagon_puzzle_full.yaml
 #   ros2 run masl_ros model --ros-args --params-file <share>/params/pentagon_puzzle_full.yaml
-# or without ROS: .venv/bin/python tools/run_study_direct.py params/pentagon_puzzle_full.yaml --seed 1 --store s.db
+# or without ROS: .venv/bin/python -m masl_ros.studies direct params/pentagon_puzzle_full.yaml --seed 1 --store s.db
 # The assisted arm is the same file with -p assist:=model_ranked (10 of candidate_pool children
 # evaluated after warmup_generations = 3).
 # Genes: as params/pentagon_puzzle_2param.yaml (3 stages, 60 floats, docs/genes.md; 5 N, beta = 1).

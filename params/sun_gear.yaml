@@ -5,7 +5,7 @@
 # Used by: ga_driver and model (a section each, shared keys under /** at the end), e.g.
 #   ros2 run masl_ros ga_driver --ros-args --params-file <share>/params/sun_gear.yaml -p seed:=1
 #   ros2 run masl_ros model --ros-args --params-file <share>/params/sun_gear.yaml
-# or without ROS: .venv/bin/python tools/run_study_direct.py params/sun_gear.yaml --seed 1 --store s.db
+# or without ROS: .venv/bin/python -m masl_ros.studies direct params/sun_gear.yaml --seed 1 --store s.db
 # The assisted arm is the same file with -p assist:=model_ranked (10 of candidate_pool children
 # evaluated after warmup_generations, as in the puzzle studies).
 # Genes: 2 stages, 40 floats (docs/genes.md), from sun_gear_reference_genes(): stage 0 spiral
