@@ -1,1 +1,1 @@
-"""The studies of the paper and beyond, run in-process and measured on held-out start offsets."""
+"""The studies of the paper and beyond, one module each, run by ``python -m masl_ros.studies``."""

@@ -133,7 +133,7 @@ def on_grid(genes, lo, hi):
 
 
 def ga_config(pair: str, args, run_seed: int) -> GAConfig:
-    """Return the GA configuration of one run: only the pair mutable, sigma0 of studies.py."""
+    """Return the GA configuration of one run: only the pair mutable, sigma0 the preset's."""
     lo, hi = search_space()
     sigma0 = np.zeros_like(lo)
     for name in PAIRS[pair]:
