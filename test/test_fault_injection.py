@@ -55,7 +55,8 @@ def test_malformed_input_and_bursts_are_refused_with_reasons_and_leave_the_run_u
     (answer,) = fuzzer.call_all('predict', [Predict.Request(gene_length=20, genes=good)])
     assert answer.success, answer.message
     assert faults.store_problems(path, 'fuzzed', {}) == []
-    stored_elsewhere = "SELECT COUNT(*) FROM attempts WHERE run_id != 'fuzzed' OR cell_id = ?"
-    assert TrialStore.inspect(path, stored_elsewhere, 'intruder') == [(0,)]
+    assert {run_id for run_id, cell_id in TrialStore.census(path)
+            if cell_id != 'intruder'} == {'fuzzed'}   # nothing stored from the fuzz
+    assert 'intruder' not in {cell_id for _, cell_id in TrialStore.census(path)}
     direct = faults.direct_record(str(tmp_path / 'direct.db'), 'fuzzed', UNASSISTED_RUN)
-    assert faults.run_record(path, 'fuzzed') == direct
+    assert TrialStore.run_record(path, 'fuzzed') == direct

@@ -6,12 +6,12 @@ import pytest
 
 from graph_helpers import Inbox
 from masl_interfaces.msg import GenerationSummary
-from masl_ros.nodes import faults
 from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.ga_driver import GaDriver, LATCHED
 from masl_ros.nodes.graph import InProcessGraph, wait_until
 from masl_ros.nodes.model import Model
 from masl_ros.search.assist import MODEL
+from masl_ros.search.store import TrialStore
 
 pytestmark = [pytest.mark.graph, pytest.mark.physics]
 
@@ -89,7 +89,7 @@ ATTEMPTS_PER_GENERATION = 2 * (3 + 1) * 2
 
 
 def committed_count(path, run_id) -> int:
-    return len(faults.committed_rows(path, run_id))
+    return len(TrialStore.committed_rows(path, run_id))
 
 
 def test_an_assisted_run_killed_at_each_generation_boundary_resumes_to_the_same_plan(
@@ -120,7 +120,8 @@ def test_an_assisted_run_killed_at_each_generation_boundary_resumes_to_the_same_
     wait_until(lambda: resumed.poll() is not None, 240.0, 'the resumed run to end')
     assert resumed.returncode == 0, open(processes.log_path('resumed')).read()
 
-    assert faults.run_record(path, 'killed') == faults.run_record(path, 'uninterrupted')
-    origins = {trial_id: origin for trial_id, _, origin in faults.run_record(path, 'killed')[0]}
+    assert TrialStore.run_record(path, 'killed') == TrialStore.run_record(path, 'uninterrupted')
+    plan = TrialStore.run_record(path, 'killed')[0]
+    origins = {trial_id: origin for trial_id, _, origin in plan}
     assert {o for t, o in origins.items() if t.startswith(('g1-', 'g2-'))
             and not t.endswith('-m0')} == {MODEL}   # every child after the warm-up

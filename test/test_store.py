@@ -1,5 +1,6 @@
 """The SQLite trial store: durable, idempotent, refuses a resumed run with another config."""
 
+import json
 import os
 import signal
 import sqlite3
@@ -215,15 +216,57 @@ def test_the_attempt_table_refuses_a_column_the_attempts_table_lacks(store, colu
         store.attempt_table('run', columns)
 
 
-def test_inspect_reads_a_store_read_only_and_finds_nothing_before_it_exists(tmp_path):
+def test_the_read_only_checks_find_nothing_before_the_store_exists_and_create_nothing(tmp_path):
     path = str(tmp_path / 'trials.db')
-    count = 'SELECT COUNT(*) FROM attempts WHERE run_id = ?'
-    assert TrialStore.inspect(path, count, 'run') == []
+    assert TrialStore.committed_rows(path, 'run') == {} and TrialStore.census(path) == {}
+    assert TrialStore.run_record(path, 'run') == ([], [])
     assert not os.path.exists(path)   # not created by looking
+
+
+def test_the_read_only_checks_read_what_another_connection_committed(tmp_path):
+    path = str(tmp_path / 'trials.db')
+    ga = ClanGA(CONFIG, 'run')
     with TrialStore(path) as store:
         store.open_run('run', CONFIG.to_dict())
-        store.record(attempts()[0], RESULT, 0.875)
-        assert TrialStore.inspect(path, count, 'run') == [(1,)]
-        assert TrialStore.inspect(path, 'PRAGMA integrity_check') == [('ok',)]
-        assert TrialStore.inspect(path, 'DELETE FROM attempts') == []   # refused: read only
-    assert TrialStore.inspect(path, count, 'run') == [(1,)]
+        store.save_plan('run', ga.plan)
+        for attempt in attempts()[:3]:
+            store.record(attempt, RESULT, 0.875, 'cell_a', received_at=float(attempt.repeat))
+        rows = TrialStore.committed_rows(path, 'run')
+        assert sorted(rows) == sorted(('run', a.trial_id, a.repeat) for a in attempts()[:3])
+        assert TrialStore.census(path) == {('run', 'cell_a'): 3}
+        assert TrialStore.file_problems(path, 'run') == []
+        plan, stored = TrialStore.run_record(path, 'run')
+    assert plan == sorted((t.trial_id, json.dumps([float(g) for g in t.genes]), t.origin)
+                          for t in ga.plan)
+    assert [row[:2] for row in stored] == sorted((a.trial_id, a.repeat)
+                                                 for a in attempts()[:3])
+    assert all(row[4:] == (0, 1.25, 4.5, 9.0, 0.875) for row in stored)
+
+
+def test_a_run_record_does_not_depend_on_the_cell_or_the_time(tmp_path):
+    records = []
+    for cell_id, received_at in (('cell_a', 1.0), ('cell_b', 2.0)):
+        path = str(tmp_path / f'{cell_id}.db')
+        with TrialStore(path) as store:
+            store.open_run('run', CONFIG.to_dict())
+            store.record(attempts()[0], RESULT, 0.875, cell_id, received_at=received_at)
+        records.append(TrialStore.run_record(path, 'run'))
+    assert records[0] == records[1]
+
+
+def test_the_file_problems_name_a_damaged_file(tmp_path):
+    path = tmp_path / 'trials.db'
+    with TrialStore(path) as store:
+        store.open_run('run', CONFIG.to_dict())
+        for attempt in attempts():
+            store.record(attempt, RESULT, 0.875)
+    with sqlite3.connect(path) as db:
+        page_size = db.execute('PRAGMA page_size').fetchone()[0]
+        (index_page,), = db.execute('SELECT rootpage FROM sqlite_master WHERE name = ?',
+                                    ('attempts_by_generation',)).fetchall()
+    data = bytearray(path.read_bytes())
+    start = (index_page - 1) * page_size
+    data[start + 8:start + 100] = b'\xff' * 92   # the index page's cells overwritten
+    path.write_bytes(bytes(data))
+    (problem,) = TrialStore.file_problems(str(path), 'run')   # what the check found, or
+    assert problem.startswith('integrity_check: ')            # that it could not read it

@@ -52,10 +52,9 @@ def _fuzz(processes: ProcessGraph, local: InProcessGraph, folder: str, args, rng
         'rss growth MiB': {n: round(faults.rss_mib(p.pid) - memory[n], 1)
                            for n, p in processes.processes.items() if n in memory},
         'store': faults.store_problems(path, 'fuzzed', {}),
-        'stored from fuzz': TrialStore.inspect(
-            path, "SELECT COUNT(*) FROM attempts WHERE cell_id = 'intruder' OR run_id IN "
-                  "('fuzz', 'burst')")[0][0],
-        'identical': faults.run_record(path, 'fuzzed') == faults.direct_record(
+        'stored from fuzz': sum(n for (run_id, cell_id), n in TrialStore.census(path).items()
+                                if cell_id == 'intruder' or run_id in ('fuzz', 'burst')),
+        'identical': TrialStore.run_record(path, 'fuzzed') == faults.direct_record(
             os.path.join(folder, 'direct.db'), 'fuzzed', FUZZED_RUN)}
 
 

@@ -34,26 +34,10 @@ ASSISTED_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 
                 'verify_repeats': 0, 'exit_when_done': True, 'attempt_timeout_s': 10.0}
 MODEL = {'min_sequences': 3, 'sync_timeout_s': 0.05}   # the store fills what it missed
 CELL = 'cell_1'
-# What makes two runs the same run: the plan and every attempt's outcome (not which cell
-# ran it, nor when).
-_PLAN = 'SELECT trial_id, genes_json, origin FROM trials WHERE run_id = ? ORDER BY trial_id'
-_ATTEMPTS = ('SELECT trial_id, repeat, genes_json, seed, outcome, time_s, mean_force_n, '
-             'peak_force_n, score FROM attempts WHERE run_id = ? ORDER BY trial_id, repeat')
-
-
-def committed_rows(path: str, run_id: str) -> Dict[tuple, tuple]:
-    """Return every committed attempt row of ``run_id``, all columns, by key."""
-    rows = TrialStore.inspect(path, 'SELECT * FROM attempts WHERE run_id = ?', run_id)
-    return {row[:3]: row for row in rows}
-
-
-def run_record(path: str, run_id: str) -> tuple:
-    """Return ``(plan, attempts)``: what an uninterrupted run must match exactly."""
-    return TrialStore.inspect(path, _PLAN, run_id), TrialStore.inspect(path, _ATTEMPTS, run_id)
 
 
 def direct_record(path: str, run_id: str, overrides: dict) -> tuple:
-    """Run an unassisted ga_driver run in-process on one Cell; return its ``run_record``."""
+    """Run an unassisted ga_driver run in-process on one Cell; return its stored run record."""
     study = valve_body_ga_parameters()
     config = GAConfig(lo=study['lo'], hi=study['hi'], mutable=study['mutable'],
                       sigma0=study['sigma0'], grandparent=study['grandparent'],
@@ -66,21 +50,13 @@ def direct_record(path: str, run_id: str, overrides: dict) -> tuple:
                 task='valve_body')
     finally:
         cell.close()
-    return run_record(path, run_id)
+    return TrialStore.run_record(path, run_id)
 
 
 def store_problems(path: str, run_id: str, before: Dict[tuple, tuple]) -> List[str]:
     """Say what is wrong with the store: integrity, a key twice, a committed row changed."""
-    problems = []
-    integrity = TrialStore.inspect(path, 'PRAGMA integrity_check')
-    if integrity != [('ok',)]:
-        problems.append(f'integrity_check: {integrity[:3]}')
-    twice = TrialStore.inspect(path, 'SELECT trial_id, repeat, COUNT(*) FROM attempts WHERE '
-                                     'run_id = ? GROUP BY trial_id, repeat HAVING COUNT(*) > 1',
-                               run_id)
-    if twice:
-        problems.append(f'{len(twice)} keys stored more than once, e.g. {twice[0]}')
-    after = committed_rows(path, run_id)
+    problems = TrialStore.file_problems(path, run_id)
+    after = TrialStore.committed_rows(path, run_id)
     lost = [key for key in before if key not in after]
     changed = [key for key in before if key in after and after[key] != before[key]]
     if lost or changed:
@@ -164,12 +140,13 @@ def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, victims:
     for victim in victims:
         driver = graph.graph.processes['driver']
         # A point of the run, not of start-up: one more attempt committed, then a delay.
-        wait_until(lambda: (len(committed_rows(graph.store_path, run_id)) > committed
-                            or driver.poll() is not None), 600.0, f'{run_id} to go on')
+        wait_until(lambda: (len(TrialStore.committed_rows(graph.store_path, run_id))
+                            > committed or driver.poll() is not None), 600.0,
+                   f'{run_id} to go on')
         time.sleep(rng.uniform(0.0, max_delay_s))
         if driver.poll() is not None:   # the run ended before this kill
             break
-        before = committed_rows(graph.store_path, run_id)
+        before = TrialStore.committed_rows(graph.store_path, run_id)
         committed = len(before)
         graph.graph.stop(victim, signal.SIGKILL)
         campaign.kills[victim] += 1
@@ -180,8 +157,8 @@ def kill_campaign(graph: AssistedGraph, run_id: str, reference_id: str, victims:
         graph.starts[victim]()
     graph.wait_for_driver(600.0)
     campaign.problems += store_problems(graph.store_path, run_id, {})
-    campaign.identical = (run_record(graph.store_path, run_id)
-                          == run_record(graph.store_path, reference_id))
+    campaign.identical = (TrialStore.run_record(graph.store_path, run_id)
+                          == TrialStore.run_record(graph.store_path, reference_id))
     if not campaign.identical:
         campaign.problems.append(f'run {run_id} differs from the uninterrupted {reference_id}')
     campaign.wall_s = time.monotonic() - started

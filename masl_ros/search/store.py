@@ -542,19 +542,55 @@ class TrialStore:
                 'ORDER BY generation, clan, member, repeat', (run_id,)).fetchall()
 
     @staticmethod
-    def inspect(path: str, query: str, *arguments) -> list:
+    def committed_rows(path: str, run_id: str) -> dict:
         """
-        Run ``query`` on the store file at ``path`` read only, without opening a TrialStore.
+        Return every column of every committed attempt of ``run_id`` by key, read only.
 
-        For a check from outside of a store another process writes (a fault campaign): no
-        schema is created, nothing is written, and a file or schema not there yet gives [].
+        The key is ``(run_id, trial_id, repeat)``. Read from the file at ``path`` without
+        opening a TrialStore, as every check from outside of a store another process writes
+        (the fault campaign): nothing is created or written, and a file or schema not there
+        yet reads as empty.
         """
-        uri = pathlib.Path(path).absolute().as_uri() + '?mode=ro'
+        rows = _read_only(path, 'SELECT * FROM attempts WHERE run_id = ?', run_id)
+        return {row[:3]: row for row in rows}
+
+    @staticmethod
+    def run_record(path: str, run_id: str) -> tuple:
+        """
+        Return ``(plan, attempts)`` of ``run_id``: what makes two runs the same run, read only.
+
+        ``plan`` holds ``(trial_id, genes_json, origin)`` by trial id; ``attempts`` holds
+        ``(trial_id, repeat, genes_json, seed, outcome, time_s, mean_force_n, peak_force_n,
+        score)`` by key: not which cell ran an attempt, nor when.
+        """
+        return (_read_only(path, 'SELECT trial_id, genes_json, origin FROM trials '
+                                 'WHERE run_id = ? ORDER BY trial_id', run_id),
+                _read_only(path, 'SELECT trial_id, repeat, genes_json, seed, outcome, time_s, '
+                                 'mean_force_n, peak_force_n, score FROM attempts '
+                                 'WHERE run_id = ? ORDER BY trial_id, repeat', run_id))
+
+    @staticmethod
+    def file_problems(path: str, run_id: str) -> list:
+        """Say what is wrong with the file, read only: its integrity, a key of ``run_id`` twice."""
         try:
-            with closing(sqlite3.connect(uri, uri=True)) as db:
-                return db.execute(query, arguments).fetchall()
-        except sqlite3.OperationalError:   # no file or no schema yet
-            return []
+            integrity = _read_only(path, 'PRAGMA integrity_check')
+            twice = _read_only(path, 'SELECT trial_id, repeat, COUNT(*) FROM attempts WHERE '
+                                     'run_id = ? GROUP BY trial_id, repeat HAVING COUNT(*) > 1',
+                               run_id)
+        except sqlite3.DatabaseError as error:   # too damaged for the check to read it
+            return [f'integrity_check: {error}']
+        problems = []
+        if integrity != [('ok',)]:
+            problems.append(f'integrity_check: {integrity[:3]}')
+        if twice:
+            problems.append(f'{len(twice)} keys stored more than once, e.g. {twice[0]}')
+        return problems
+
+    @staticmethod
+    def census(path: str) -> dict:
+        """Count the committed attempts by ``(run_id, cell_id)``, read only: who stored what."""
+        return {(run_id, cell_id): n for run_id, cell_id, n in _read_only(
+            path, 'SELECT run_id, cell_id, COUNT(*) FROM attempts GROUP BY run_id, cell_id')}
 
     def attempts(self, run_id: str) -> list:
         """Return every committed attempt of ``run_id`` (for resume), in commit order."""
@@ -590,6 +626,16 @@ class TrialStore:
             outcome=np.array(columns[4], dtype=int), time_s=np.array(columns[5], dtype=float),
             mean_force_n=np.array(columns[6], dtype=float),
             score=np.array(columns[7], dtype=float))
+
+
+def _read_only(path: str, query: str, *arguments) -> list:
+    """Run ``query`` on the file at ``path`` opened read only; [] without a file or schema."""
+    uri = pathlib.Path(path).absolute().as_uri() + '?mode=ro'
+    try:
+        with closing(sqlite3.connect(uri, uri=True)) as db:
+            return db.execute(query, arguments).fetchall()
+    except sqlite3.OperationalError:   # no file or no schema yet
+        return []
 
 
 def _stored_attempt(row):
