@@ -1,5 +1,6 @@
 """The SQLite trial store: durable, idempotent, refuses a resumed run with another config."""
 
+import json
 import os
 import signal
 import sqlite3
@@ -14,7 +15,7 @@ import pytest
 from masl_ros.search.ga import ClanGA
 from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.store import RunConfigMismatch, TrialStore
-from masl_ros.trial import Attempt, AttemptResult, Outcome, Trial
+from masl_ros.trial import Attempt, AttemptResult, CHILD, Outcome, PARENT, Trial
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = GAConfig(lo=[0.0, -1.0], hi=[1.0, 1.0], mutable=[True, True], sigma0=[0.1, 0.2],
@@ -186,3 +187,86 @@ def test_the_task_of_a_run_is_kept_with_it(tmp_path):
     with TrialStore(tmp_path / 'trials.db') as store:
         store.open_run('r', {'k': 1}, task='pentagon_puzzle')
         assert (store.run_task('r'), store.run_task('other')) == ('pentagon_puzzle', None)
+
+
+def test_origins_count_the_planned_trials_of_a_role_by_generation_and_origin(store):
+    plan = [Trial(f'g{g}-c0-m{m}', g, 0, m, [0.5, 0.0], origin)
+            for g, m, origin in ((0, 0, PARENT), (0, 1, 'random'), (0, 2, 'random'),
+                                 (1, 0, PARENT), (1, 1, 'model'), (1, 2, 'random'))]
+    store.save_plan('run', plan)
+    assert store.origins('run', CHILD) == {0: {'random': 2}, 1: {'model': 1, 'random': 1}}
+    assert store.origins('run', PARENT) == {0: {PARENT: 1}, 1: {PARENT: 1}}
+    assert store.origins('other run', CHILD) == {}
+
+
+def test_the_attempt_table_holds_the_named_columns_in_plan_order(store):
+    for attempt in reversed(attempts()[:6]):   # committed last to first
+        store.record(attempt, RESULT, 0.875, 'cell_a')
+    rows = store.attempt_table('run', ('trial_id', 'repeat', 'outcome_name', 'cell_id'))
+    expected = sorted((a.trial.generation, a.trial.clan, a.trial.member, a.repeat,
+                       a.trial_id) for a in attempts()[:6])
+    assert rows == [(trial_id, repeat, 'SUCCESS', 'cell_a')
+                    for *_, repeat, trial_id in expected]
+
+
+@pytest.mark.parametrize('columns', [('trial_id', 'no_such_column'), ()])
+def test_the_attempt_table_refuses_a_column_the_attempts_table_lacks(store, columns):
+    with pytest.raises(ValueError, match=r'give one or more columns of the attempts table.*'
+                                         r"allowed: \['run_id', 'trial_id'"):
+        store.attempt_table('run', columns)
+
+
+def test_the_read_only_checks_find_nothing_before_the_store_exists_and_create_nothing(tmp_path):
+    path = str(tmp_path / 'trials.db')
+    assert TrialStore.committed_rows(path, 'run') == {} and TrialStore.census(path) == {}
+    assert TrialStore.run_record(path, 'run') == ([], [])
+    assert not os.path.exists(path)   # not created by looking
+
+
+def test_the_read_only_checks_read_what_another_connection_committed(tmp_path):
+    path = str(tmp_path / 'trials.db')
+    ga = ClanGA(CONFIG, 'run')
+    with TrialStore(path) as store:
+        store.open_run('run', CONFIG.to_dict())
+        store.save_plan('run', ga.plan)
+        for attempt in attempts()[:3]:
+            store.record(attempt, RESULT, 0.875, 'cell_a', received_at=float(attempt.repeat))
+        rows = TrialStore.committed_rows(path, 'run')
+        assert sorted(rows) == sorted(('run', a.trial_id, a.repeat) for a in attempts()[:3])
+        assert TrialStore.census(path) == {('run', 'cell_a'): 3}
+        assert TrialStore.file_problems(path, 'run') == []
+        plan, stored = TrialStore.run_record(path, 'run')
+    assert plan == sorted((t.trial_id, json.dumps([float(g) for g in t.genes]), t.origin)
+                          for t in ga.plan)
+    assert [row[:2] for row in stored] == sorted((a.trial_id, a.repeat)
+                                                 for a in attempts()[:3])
+    assert all(row[4:] == (0, 1.25, 4.5, 9.0, 0.875) for row in stored)
+
+
+def test_a_run_record_does_not_depend_on_the_cell_or_the_time(tmp_path):
+    records = []
+    for cell_id, received_at in (('cell_a', 1.0), ('cell_b', 2.0)):
+        path = str(tmp_path / f'{cell_id}.db')
+        with TrialStore(path) as store:
+            store.open_run('run', CONFIG.to_dict())
+            store.record(attempts()[0], RESULT, 0.875, cell_id, received_at=received_at)
+        records.append(TrialStore.run_record(path, 'run'))
+    assert records[0] == records[1]
+
+
+def test_the_file_problems_name_a_damaged_file(tmp_path):
+    path = tmp_path / 'trials.db'
+    with TrialStore(path) as store:
+        store.open_run('run', CONFIG.to_dict())
+        for attempt in attempts():
+            store.record(attempt, RESULT, 0.875)
+    with sqlite3.connect(path) as db:
+        page_size = db.execute('PRAGMA page_size').fetchone()[0]
+        (index_page,), = db.execute('SELECT rootpage FROM sqlite_master WHERE name = ?',
+                                    ('attempts_by_generation',)).fetchall()
+    data = bytearray(path.read_bytes())
+    start = (index_page - 1) * page_size
+    data[start + 8:start + 100] = b'\xff' * 92   # the index page's cells overwritten
+    path.write_bytes(bytes(data))
+    (problem,) = TrialStore.file_problems(str(path), 'run')   # what the check found, or
+    assert problem.startswith('integrity_check: ')            # that it could not read it

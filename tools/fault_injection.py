@@ -23,6 +23,7 @@ import numpy as np
 from masl_ros.nodes import faults
 from masl_ros.nodes.graph import (InProcessGraph, local_ros_environment, ProcessGraph,
                                   reserved_domain, wait_until)
+from masl_ros.search.store import TrialStore
 
 
 FUZZED_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 3, 'seed': 11,
@@ -51,10 +52,9 @@ def _fuzz(processes: ProcessGraph, local: InProcessGraph, folder: str, args, rng
         'rss growth MiB': {n: round(faults.rss_mib(p.pid) - memory[n], 1)
                            for n, p in processes.processes.items() if n in memory},
         'store': faults.store_problems(path, 'fuzzed', {}),
-        'stored from fuzz': faults.read_store(
-            path, "SELECT COUNT(*) FROM attempts WHERE cell_id = 'intruder' OR run_id IN "
-                  "('fuzz', 'burst')")[0][0],
-        'identical': faults.run_record(path, 'fuzzed') == faults.direct_record(
+        'stored from fuzz': sum(n for (run_id, cell_id), n in TrialStore.census(path).items()
+                                if cell_id == 'intruder' or run_id in ('fuzz', 'burst')),
+        'identical': TrialStore.run_record(path, 'fuzzed') == faults.direct_record(
             os.path.join(folder, 'direct.db'), 'fuzzed', FUZZED_RUN)}
 
 
