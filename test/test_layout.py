@@ -1,0 +1,33 @@
+"""The package's folders depend on each other one way: the core never imports nodes or studies."""
+
+import ast
+import graphlib
+import pathlib
+
+PACKAGE = pathlib.Path(__file__).resolve().parent.parent / 'masl_ros'
+CORE = {'trial', 'genes', 'checks', 'search', 'learning', 'sim', 'tasks'}
+
+
+def folder_imports() -> dict:
+    """Map each folder (or top-level module) to the others it imports from."""
+    edges = {}
+    for path in PACKAGE.rglob('*.py'):
+        parts = path.relative_to(PACKAGE).parts
+        source = parts[0].removesuffix('.py')
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and (node.module or '').startswith('masl_ros.'):
+                target = node.module.split('.')[1]
+                if target != source:
+                    edges.setdefault(source, set()).add(target)
+    return edges
+
+
+def test_the_core_imports_neither_nodes_nor_studies():
+    edges = folder_imports()
+    assert {(s, t) for s in CORE for t in edges.get(s, ()) if t in ('nodes', 'studies')} == set()
+
+
+def test_the_folders_form_no_loop():
+    edges = folder_imports()
+    order = list(graphlib.TopologicalSorter(edges).static_order())   # CycleError on a loop
+    assert set(edges) <= set(order)
