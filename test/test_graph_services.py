@@ -221,7 +221,7 @@ def test_a_trained_model_refuses_a_predict_with_no_candidates(model):
 
 def test_results_from_many_cells_at_once_all_reach_the_model(in_process):
     # 30 cells finishing together, 100 results each, published as fast as Python can: the
-    # model's subscription keeps every one (keep-all), even while its executor lags behind.
+    # model's subscription keeps every one (10000 deep), even while its executor lags behind.
     model = in_process.add(Model, parameters={'min_sequences': 100_000})   # never fits
     probe = in_process.plain_node('cells')
     publishers = [probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)

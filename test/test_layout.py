@@ -15,8 +15,15 @@ def folder_imports() -> dict:
         parts = path.relative_to(PACKAGE).parts
         source = parts[0].removesuffix('.py')
         for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom) and (node.module or '').startswith('masl_ros.'):
-                target = node.module.split('.')[1]
+            if isinstance(node, ast.ImportFrom) and node.module == 'masl_ros':
+                modules = [f'masl_ros.{alias.name}' for alias in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                modules = [node.module or '']
+            elif isinstance(node, ast.Import):
+                modules = [alias.name for alias in node.names]
+            else:
+                continue
+            for target in {m.split('.')[1] for m in modules if m.startswith('masl_ros.')}:
                 if target != source:
                     edges.setdefault(source, set()).add(target)
     return edges
@@ -29,5 +36,4 @@ def test_the_core_imports_neither_nodes_nor_studies():
 
 def test_the_folders_form_no_loop():
     edges = folder_imports()
-    order = list(graphlib.TopologicalSorter(edges).static_order())   # CycleError on a loop
-    assert set(edges) <= set(order)
+    graphlib.TopologicalSorter(edges).prepare()   # raises graphlib.CycleError on a loop

@@ -25,7 +25,7 @@ def test_help_lists_every_study_with_one_line_each(capsys):
     (['no_such_study'], "unknown study 'no_such_study'; allowed: answers, assist, direct, "
                         'pairs, validate'),
     ([], 'the following arguments are required: study'),
-    (['--no-such-option'], 'the following arguments are required: study'),
+    (['--seeds', '1', 'answers'], '--seeds comes before the study: name the study first'),
 ])
 def test_a_study_that_does_not_exist_is_refused_naming_the_allowed(arguments, message, capsys):
     with pytest.raises(SystemExit) as stopped:

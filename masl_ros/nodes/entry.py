@@ -7,6 +7,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
 from masl_ros.nodes.parameters import ParameterError
+from masl_ros.nodes.spinning import spin_until_shutdown
 
 COMMAND_LINE_HINT = ('a -p value is read as YAML and must be a ROS parameter type: give a '
                      "mapping as a quoted string, e.g. -p \"task_options:='{offset_range_m: "
@@ -34,7 +35,7 @@ def run(node_class, args=None) -> int:
         # Single-threaded: rclpy's MultiThreadedExecutor delays topics (nodes/spinning.py).
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
+        spin_until_shutdown(executor)
     except ParameterError as error:
         print(f'[FATAL] {error}', file=sys.stderr)
         return 2

@@ -17,6 +17,18 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
 
+def spin_until_shutdown(executor: Executor) -> None:
+    """Spin ``executor`` until its context is shut down (Ctrl-C included) or it is shut down."""
+    try:
+        with contextlib.suppress(ExternalShutdownException):
+            executor.spin()
+    except _rclpy.RCLError:
+        # A SIGINT's shutdown can land between the executor's check of its context and
+        # its next wait set ("the given context is not valid"): that is a shutdown too.
+        if executor.context.ok():
+            raise
+
+
 class SpinThread:
     """Spin ``executor`` on a daemon thread until closed."""
 
@@ -33,14 +45,7 @@ class SpinThread:
         return cls(executor, node.get_name())
 
     def _spin(self) -> None:
-        try:
-            with contextlib.suppress(ExternalShutdownException):
-                self.executor.spin()
-        except _rclpy.RCLError:
-            # A SIGINT's shutdown can land between the executor's check of its context and
-            # its next wait set ("the given context is not valid"): that is a shutdown too.
-            if self.executor.context.ok():
-                raise
+        spin_until_shutdown(self.executor)
 
     def close(self, timeout_s: float = 5.0) -> None:
         """Stop spinning once the callback under way has returned; the nodes stay their owners'."""

@@ -1,13 +1,14 @@
 """The graph's topic and service names and their QoS, shared by every node (no pybullet here)."""
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 RESULTS_TOPIC = '/trial_results'          # every cell's TrialResult, heard by driver and model
 TRIAL_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-# How the driver and the model listen to results: keep every sample DDS delivers until the
-# executor takes it, so results from many cells at once are not overwritten (keep-last 100
-# kept 60 of 3000 in test_graph_services.py); a flood is bounded by DDS's resource limits.
-RESULTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE)
+# How the driver and the model listen to results: a deep reader queue holds what DDS
+# delivers until the executor takes it, so results from many cells at once are not
+# overwritten (depth 100 kept 60 of 3000 in test_graph_services.py), and a flood is bounded
+# (about 10 MB) whatever the middleware's own limits.
+RESULTS_QOS = QoSProfile(depth=10_000, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 # A cell's names, relative to its namespace.

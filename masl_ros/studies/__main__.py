@@ -46,6 +46,9 @@ def main(argv=None) -> int:
                         help=f'one of: {", ".join(STUDIES)}')
     if argv and not argv[0].startswith('-') and argv[0] not in STUDIES:
         parser.error(f'unknown study {argv[0]!r}; allowed: {", ".join(STUDIES)}')
+    if argv and argv[0].startswith('-') and argv[0] not in ('-h', '--help'):
+        parser.error(f'{argv[0]} comes before the study: name the study first, then its '
+                     f'options ({prog} <study> --help lists them)')
     study = parser.parse_args(argv[:1]).study
     module = importlib.import_module(STUDIES[study][0])
     return module.main(argv[1:], prog=f'{prog} {study}')

@@ -15,6 +15,7 @@ from masl_ros.studies.pairs_model import (fit_and_assess, GRID_STEP, MODEL_SEEDS
                                           pair_axes, PAIRS, QUALITY_FIELDS, read_csv, SCORING,
                                           search_space, settings, spawned_seeds, write_csv)
 from masl_ros.tasks.presets import valve_body_reference_genes
+from masl_ros.trial import AttemptResult, Outcome
 
 
 def _spread(values) -> dict:
@@ -49,8 +50,8 @@ def report(args) -> dict:
             'samples': {'attempts': len(rows),
                         'success_rate': float(np.mean([r['outcome'] == 'SUCCESS'
                                                        for r in rows])),
-                        'mean_time_s': float(np.mean([r['time_s'] if r['outcome'] == 'SUCCESS'
-                                                      else SCORING.t_max_s for r in rows]))},
+                        'mean_time_s': float(np.mean([SCORING.counted_time_s(AttemptResult(
+                            Outcome[r['outcome']], float(r['time_s']))) for r in rows]))},
             'quality_score_units': {k: _plain(getattr(quality, k)) for k in QUALITY_FIELDS},
             'quality_one_hidden_layer_10': {k: _plain(getattr(one_hidden, k))
                                             for k in QUALITY_FIELDS},

@@ -52,8 +52,19 @@ def check_signs(positive, non_negative):
             raise ValueError(f'{option}={value} must be >= 0')
 
 
-@dataclasses.dataclass(frozen=True)
-class OffsetRotatedOptions:
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class TaskOptions:
+    """A task's options: frozen, by keyword only; a list (from a parameter file) is a tuple."""
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if isinstance(value, list):
+                object.__setattr__(self, field.name, tuple(value))
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class OffsetRotatedOptions(TaskOptions):
     """Where an offset-rotated task's fixture stands and how its attempts start (m, rad)."""
 
     fixture_position: tuple = (0.5, 0.0, 0.2)
@@ -64,6 +75,7 @@ class OffsetRotatedOptions:
     nominal_rotation_rad: float = 0.0
 
     def __post_init__(self):
+        super().__post_init__()
         check_signs({}, {'offset_range_m': self.offset_range_m,
                          'rotation_range_rad': self.rotation_range_rad})
 

@@ -17,7 +17,7 @@ SECTOR_RAD = 2.0 * math.pi / SIDES      # the pentagon's rotational symmetry
 HALF_SECTOR_RAD = SECTOR_RAD / 2.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PentagonPuzzleOptions(OffsetRotatedOptions):
     """The puzzle's geometry, start uncertainty and contact (m, rad, N/m); checked when built."""
 

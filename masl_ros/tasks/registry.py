@@ -19,7 +19,19 @@ _REGISTRY = {}
 
 
 def register_task(cls):
-    """Class decorator: make ``cls`` available to :func:`get_task` under ``cls.name``."""
+    """
+    Class decorator: make ``cls`` available to :func:`get_task` under ``cls.name``.
+
+    Refused (TypeError): a task without a frozen options dataclass (``options_type``), or a
+    name another task already has.
+    """
+    options = getattr(cls, 'options_type', None)
+    if not (dataclasses.is_dataclass(options) and options.__dataclass_params__.frozen):
+        raise TypeError(f'task {cls.__name__}: options_type must be a frozen dataclass of its '
+                        f'options, got {options!r}')
+    if _REGISTRY.get(cls.name, cls) is not cls:
+        raise TypeError(f'a task named {cls.name!r} is registered already '
+                        f'({_REGISTRY[cls.name].__name__})')
     _REGISTRY[cls.name] = cls
     return cls
 
@@ -56,8 +68,7 @@ def get_task(name, **options):
         problem = _kind_problem(value, defaults[option])
         if problem:
             raise ValueError(f'{option} = {value!r} is not allowed: {problem}')
-    return task(task.options_type(**{option: tuple(value) if isinstance(value, list) else value
-                                     for option, value in options.items()}))
+    return task(task.options_type(**options))
 
 
 def _is_number(value) -> bool:

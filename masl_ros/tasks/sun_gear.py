@@ -39,7 +39,7 @@ def _gear_tooth_boxes(teeth, module_m, tooth_width_m, length_m, phase_rad):
     return boxes
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SunGearOptions(OffsetRotatedOptions):
     """The sun gear's geometry, start uncertainty and contact (m, rad, N m, N/m); checked."""
 

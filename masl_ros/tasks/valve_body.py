@@ -4,13 +4,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from masl_ros.tasks.base import soft_contacts, Task, tool_down_pose
+from masl_ros.tasks.base import soft_contacts, Task, TaskOptions, tool_down_pose
 from masl_ros.tasks.fixtures import holed_plate
 from masl_ros.tasks.registry import register_task
 
 
-@dataclass(frozen=True)
-class ValveBodyOptions:
+@dataclass(frozen=True, kw_only=True)
+class ValveBodyOptions(TaskOptions):
     """The valve body's geometry, start uncertainty and contact (m, N/m); checked when built."""
 
     plug_diameter_m: float = 0.012
@@ -29,6 +29,7 @@ class ValveBodyOptions:
     collision_margin_m: float = 1e-4
 
     def __post_init__(self):
+        super().__post_init__()
         if self.clearance_m <= 0 or self.plug_diameter_m <= 0:
             raise ValueError(f'plug_diameter_m={self.plug_diameter_m} and clearance_m='
                              f'{self.clearance_m} must be > 0')
