@@ -108,6 +108,18 @@ def test_a_full_queue_answers_a_service_caller_at_once_with_the_reason(in_proces
     assert 'cell cell_q queue full (1 attempts waiting)' in answer.result.detail
 
 
+def test_a_service_call_after_the_robot_has_stopped_is_answered_not_left_waiting(in_process):
+    controller = in_process.add(Controller, namespace='cell_s')
+    controller._stopping.set()   # the moment of a shutdown: robot thread gone, service still up
+    controller._robot.join(timeout=5.0)
+    probe = in_process.plain_node('probe_s')
+    client = probe.create_client(RunAttempt, '/cell_s/run_attempt')
+    answer = call(client, RunAttempt.Request(sequence=sequence(trial_id='too-late')),
+                  timeout_s=15.0)
+    assert answer.result.outcome == TrialResult.ERROR
+    assert 'cell cell_s stopped before the attempt ended' in answer.result.detail
+
+
 def test_a_service_attempt_is_answered_under_the_cells_own_name_and_not_published(cell):
     # A result on /trial_results is GA data: the model learns it. An attempt run by
     # hand is answered to its caller alone, under the name of the cell that ran it.

@@ -1,6 +1,7 @@
 """The simulated IRC5 controller: a cell that runs gene sequences as attempts and reports them."""
 
 import concurrent.futures
+import contextlib
 import queue
 import threading
 import time
@@ -22,6 +23,8 @@ from masl_ros.sim.cell import AttemptStopped, Cell
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
 
+
+ROBOT_CHECK_PERIOD_S = 0.5   # how often a waiting RunAttempt checks the robot thread is alive
 
 PARAMETERS = (
     ParamSpec('cell_id', '', 'Name reported with results of requests that name no cell; '
@@ -99,6 +102,12 @@ class Controller(Node):
             response.result = self._reply(request.sequence, self._queue_full(), self.cell_id,
                                           0.0)
             return response
+        while not done.done():   # the robot thread answers, or has ended and never will
+            with contextlib.suppress(concurrent.futures.TimeoutError):
+                done.result(timeout=ROBOT_CHECK_PERIOD_S)
+            if not self._robot.is_alive():
+                with contextlib.suppress(concurrent.futures.InvalidStateError):
+                    done.set_result(self._stopped_reply())
         response.result = done.result()
         return response
 
@@ -139,9 +148,11 @@ class Controller(Node):
                 break
         for future in waiting:
             if future is not None and not future.done():
-                future.set_result(TrialResult(
-                    cell_id=self.cell_id, outcome=TrialResult.ERROR,
-                    detail=f'cell {self.cell_id} stopped before the attempt ended'))
+                future.set_result(self._stopped_reply())
+
+    def _stopped_reply(self) -> TrialResult:
+        return TrialResult(cell_id=self.cell_id, outcome=TrialResult.ERROR,
+                           detail=f'cell {self.cell_id} stopped before the attempt ended')
 
     def _stopped(self) -> bool:
         """Tell whether the attempt under way must end now: the node is shutting down."""
