@@ -43,7 +43,7 @@ def test_every_study_file_is_accepted_by_the_driver_and_the_model(
 
 def test_the_controller_file_is_accepted(ros_domain, tmp_path):
     node = build(Controller, ros_domain, tmp_path, os.path.join(PARAMS, 'controller.yaml'))
-    assert node._cell.task.offset_range_m == 0.003
+    assert node._cell.task.options.offset_range_m == 0.003
 
 
 def broken_file(tmp_path, node_name, text):

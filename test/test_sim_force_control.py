@@ -79,7 +79,7 @@ def test_the_press_feeds_at_the_approach_speed_until_contact(flat_cell):
     result, samples = _press(flat_cell, 20.0)
     settings = flat_cell.settings.force_control
     first_contact_s = samples[np.flatnonzero(samples[:, 1] >= settings.contact_force_n)[0], 0]
-    gap_m = flat_cell.task.approach_gap_m
+    gap_m = flat_cell.task.options.approach_gap_m
     # The gap closes at the approach speed (not at 20 N / damping = 33 mm/s).
     assert first_contact_s == pytest.approx(gap_m / settings.approach_speed_m_s, rel=0.25)
     ramp_end = samples[:, 0] <= first_contact_s + settings.ramp_time_s

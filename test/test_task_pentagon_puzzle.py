@@ -30,7 +30,7 @@ def test_reference_genes_assemble_the_puzzle_in_90_percent_of_50_seeded_attempts
     task = puzzle.task
     # default uncertainty: +-2 mm on x and y, +-0.35 rad about z; the stage 2 search
     # (+-0.3 rad) plus the pocket's tolerance covers the rotation
-    assert task.rotation_range_rad < 0.3 + task.rotation_tolerance_rad
+    assert task.options.rotation_range_rad < 0.3 + task.rotation_tolerance_rad
     results = [puzzle.run_attempt(pentagon_reference_genes(), seed) for seed in range(50)]
     successes = [result for result in results if result.succeeded]
     assert len(successes) >= 45, [r.detail for r in results if not r.succeeded]
@@ -80,7 +80,7 @@ def test_only_a_matching_rotation_enters_the_pocket(rotation_rad, compensation_r
 def test_the_puzzle_is_a_task_plug_in_looked_up_by_name():
     assert {'pentagon_puzzle', 'valve_body'} <= set(task_names())
     task = get_task('pentagon_puzzle', pocket_clearance_m=0.0012)
-    assert task.pocket_inradius_m == pytest.approx(0.0086)
+    assert task.options.pocket_inradius_m == pytest.approx(0.0086)
     assert np.degrees(task.rotation_tolerance_rad) == pytest.approx(6.42, abs=0.01)
 
 

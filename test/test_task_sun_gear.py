@@ -42,7 +42,7 @@ def test_reference_genes_mesh_the_sun_in_80_percent_of_20_seeded_attempts(sun_ge
     # default uncertainty: +-1 mm on x and y, +-0.3 rad about z (more than a tooth pitch);
     # measured on seeds 0-99: see docs/genes.md
     task = sun_gear.task
-    assert task.rotation_range_rad > SUN_PITCH_RAD
+    assert task.options.rotation_range_rad > SUN_PITCH_RAD
     results = [sun_gear.run_attempt(sun_gear_reference_genes(), seed) for seed in range(20)]
     successes = [result for result in results if result.succeeded]
     assert len(successes) >= 16, [r.detail for r in results if not r.succeeded]
@@ -96,7 +96,7 @@ def test_planets_turn_on_their_pins_against_their_friction(sun_gear, torque_shar
     cell = sun_gear
     cell.reset(np.random.default_rng(0))
     planet = cell.task.planets[0]
-    torque_nm = torque_share * cell.task.planet_friction_nm
+    torque_nm = torque_share * cell.task.options.planet_friction_nm
     for _ in range(120):   # 0.5 s
         pybullet.applyExternalTorque(planet, 0, [0.0, 0.0, torque_nm], pybullet.WORLD_FRAME,
                                      physicsClientId=cell.client)

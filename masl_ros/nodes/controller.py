@@ -1,7 +1,6 @@
 """The simulated IRC5 controller: a cell that runs gene sequences as attempts and reports them."""
 
 import concurrent.futures
-import contextlib
 import queue
 import threading
 import time
@@ -23,8 +22,6 @@ from masl_ros.sim.cell import AttemptStopped, Cell
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptResult, Outcome
 
-
-ROBOT_CHECK_PERIOD_S = 0.5   # how often a waiting RunAttempt checks the robot thread is alive
 
 PARAMETERS = (
     ParamSpec('cell_id', '', 'Name reported with results of requests that name no cell; '
@@ -74,6 +71,8 @@ class Controller(Node):
         self.create_subscription(GeneSequence, GENE_SEQUENCE, self._on_sequence, TRIAL_QOS)
         self._attempts = queue.Queue(maxsize=self.config['max_queued_attempts'])
         self._stopping = threading.Event()
+        self._callers_lock = threading.Lock()
+        self._robot_ended = False
         self._last_stream_s = float('-inf')
         self._robot = threading.Thread(target=self._robot_loop, name='robot', daemon=True)
         self._robot.start()
@@ -96,18 +95,15 @@ class Controller(Node):
 
     def _on_run_attempt(self, request, response):
         done = concurrent.futures.Future()
-        try:
-            self._attempts.put_nowait((request.sequence, done))
-        except queue.Full:   # answered at once: the caller may try again or elsewhere
-            response.result = self._reply(request.sequence, self._queue_full(), self.cell_id,
-                                          0.0)
-            return response
-        while not done.done():   # the robot thread answers, or has ended and never will
-            with contextlib.suppress(concurrent.futures.TimeoutError):
-                done.result(timeout=ROBOT_CHECK_PERIOD_S)
-            if not self._robot.is_alive():
-                with contextlib.suppress(concurrent.futures.InvalidStateError):
-                    done.set_result(self._stopped_reply())
+        with self._callers_lock:   # the robot thread, ending, answers every caller queued
+            if self._robot_ended:
+                done.set_result(self._stopped_reply())
+            else:
+                try:
+                    self._attempts.put_nowait((request.sequence, done))
+                except queue.Full:   # answered at once: the caller may try again or elsewhere
+                    done.set_result(self._reply(request.sequence, self._queue_full(),
+                                                self.cell_id, 0.0))
         response.result = done.result()
         return response
 
@@ -136,7 +132,9 @@ class Controller(Node):
                 done = None
         finally:
             self._cell.close()
-            self._answer_waiting_callers(done)
+            with self._callers_lock:
+                self._robot_ended = True
+                self._answer_waiting_callers(done)
 
     def _answer_waiting_callers(self, done) -> None:
         """Answer every service call still waiting, so no executor thread hangs on exit."""

@@ -246,9 +246,10 @@ def malformed_results(rng: np.random.Generator, n: int, run_id: str) -> List[Tri
 def malformed_predicts(rng: np.random.Generator, n: int) -> list:
     """Return ``n`` Predict requests the model must refuse, each with a reason."""
     requests = []
+    good = valve_body_reference_genes().ravel().tolist()
     for i in range(n):
         kind = i % 4
-        genes = _bad_genes(rng) if kind < 2 else valve_body_reference_genes().ravel().tolist()
+        genes = _bad_genes(rng) if kind < 2 else good
         length = (N_GENES, 0, 7, N_GENES)[kind]
         request = Predict.Request(gene_length=length, genes=genes)
         if kind == 3:   # attempts of a run that never come

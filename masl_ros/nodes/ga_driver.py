@@ -13,7 +13,7 @@ from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
 from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
                                        ParamSpec, store_path_error)
-from masl_ros.nodes.shared_parameters import GENE_SPACE, SCORING
+from masl_ros.nodes.shared_parameters import DEFAULT_STUDY, GENE_SPACE, SCORING
 from masl_ros.nodes.topics import (BEST_GENES, GENE_SEQUENCE, GENERATION_SUMMARY, in_namespace,
                                    LATCHED, RESULTS_QOS, RESULTS_TOPIC, TRIAL_QOS)
 from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
@@ -26,11 +26,9 @@ from masl_ros.search.runner import Driver
 from masl_ros.search.store import LeaseHeld, RunConfigMismatch, StoreError, TrialStore
 from masl_ros.search.verification import VerifySettings
 from masl_ros.tasks import task_names
-from masl_ros.tasks.presets import valve_body_ga_parameters
 from masl_ros.trial import AttemptKey
 
 AUTO = 'auto'
-_STUDY = valve_body_ga_parameters()
 
 PARAMETERS = (
     ParamSpec('run_id', 'valve_body', 'Run name; restarting with the same id resumes the run.'),
@@ -41,8 +39,9 @@ PARAMETERS = (
               choices=task_names()),
     ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
     *GENE_SPACE,
-    ParamSpec('sigma0', _STUDY['sigma0'].tolist(), 'Initial mutation spread, Eq. (1).'),
-    ParamSpec('grandparent', _STUDY['grandparent'].tolist(), 'Sequence that seeds the clans.'),
+    ParamSpec('sigma0', DEFAULT_STUDY['sigma0'].tolist(), 'Initial mutation spread, Eq. (1).'),
+    ParamSpec('grandparent', DEFAULT_STUDY['grandparent'].tolist(),
+              'Sequence that seeds the clans.'),
     ParamSpec('n_clans', 4, 'Independent clans.', minimum=1, maximum=1000),
     ParamSpec('n_children', 10, 'Children K per clan per generation.', minimum=1, maximum=10000),
     ParamSpec('n_repeats', 5, 'Attempts R per gene sequence.', minimum=1, maximum=1000),

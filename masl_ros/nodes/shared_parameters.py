@@ -3,14 +3,14 @@
 from masl_ros.nodes.parameters import ParamSpec
 from masl_ros.tasks.presets import valve_body_ga_parameters
 
-_STUDY = valve_body_ga_parameters()   # every node starts on the valve body's study
+DEFAULT_STUDY = valve_body_ga_parameters()   # every node starts on the valve body's study
 
 GENE_SPACE = (
-    ParamSpec('gene_lo', _STUDY['lo'].tolist(), 'Lower bound of every gene element (the '
+    ParamSpec('gene_lo', DEFAULT_STUDY['lo'].tolist(), 'Lower bound of every gene element (the '
               'model maps it to -1).'),
-    ParamSpec('gene_hi', _STUDY['hi'].tolist(), 'Upper bound of every gene element (the '
+    ParamSpec('gene_hi', DEFAULT_STUDY['hi'].tolist(), 'Upper bound of every gene element (the '
               'model maps it to 1).'),
-    ParamSpec('mutable', _STUDY['mutable'].tolist(), 'Which gene elements evolve (and the '
+    ParamSpec('mutable', DEFAULT_STUDY['mutable'].tolist(), 'Which gene elements evolve (and the '
               "model's quality surface spans)."),
 )
 SCORING = (

@@ -132,19 +132,16 @@ class OffsetRotatedTask(Task):
     def _set_start(self, options):
         """Keep the fixture position, the approach gap and the start uncertainty."""
         self.fixture_position = np.asarray(options.fixture_position, dtype=float)
-        self.approach_gap_m = options.approach_gap_m
-        self.offset_range_m = options.offset_range_m
-        self.rotation_range_rad = options.rotation_range_rad
         self.nominal_offset_xy_m = np.asarray(options.nominal_offset_xy_m, dtype=float)
-        self.nominal_rotation_rad = float(options.nominal_rotation_rad)
 
     def start_pose(self, rng):
         """Home pose shifted and rotated (about world z) by nominal plus random offsets."""
+        o = self.options
         pose = self.home_pose()
-        offset = self.nominal_offset_xy_m + rng.uniform(-self.offset_range_m,
-                                                        self.offset_range_m, size=2)
-        rotation_rad = self.nominal_rotation_rad + rng.uniform(-self.rotation_range_rad,
-                                                               self.rotation_range_rad)
+        offset = self.nominal_offset_xy_m + rng.uniform(-o.offset_range_m, o.offset_range_m,
+                                                        size=2)
+        rotation_rad = o.nominal_rotation_rad + rng.uniform(-o.rotation_range_rad,
+                                                            o.rotation_range_rad)
         pose[:2, 3] += offset
         pose[:3, :3] = rotation_z(rotation_rad) @ pose[:3, :3]
         return pose

@@ -88,46 +88,37 @@ class PentagonPuzzle(OffsetRotatedTask):
     options_type = PentagonPuzzleOptions
 
     def __init__(self, options: PentagonPuzzleOptions = PentagonPuzzleOptions()):
-        o = self.options = options
-        self._set_start(o)
-        self.piece_inradius_m = o.piece_inradius_m
-        self.piece_circumradius_m = o.piece_circumradius_m
-        self.lip_radius_m = o.lip_radius_m
-        self.pocket_inradius_m = o.pocket_inradius_m
-        self.piece_length_m = o.piece_length_m
-        self.lip_depth_m = o.lip_depth_m
-        self.lip_chamfer_m = o.lip_chamfer_m
-        self.pocket_depth_m = o.pocket_depth_m
-        self.insertion_depth_m = o.insertion_depth_m
-        self.contact_stiffness_n_m = o.contact_stiffness_n_m
-        self.friction = o.friction
+        self.options = options
+        self._set_start(options)
 
     @property
     def rotation_tolerance_rad(self):
         """Largest rotation error (rad) at which the centred piece still enters the pocket."""
+        o = self.options
         # A vertex at angle e from the pocket's vertex is n = R cos(36 deg - e) from the
         # nearest pocket side; it fits while n <= pocket inradius.
-        return HALF_SECTOR_RAD - math.acos(self.pocket_inradius_m / self.piece_circumradius_m)
+        return HALF_SECTOR_RAD - math.acos(o.pocket_inradius_m / o.piece_circumradius_m)
 
     @property
     def ledge_z(self):
         """World height of the lip's floor, the pocket's mouth."""
-        return self.fixture_position[2] + self.pocket_depth_m
+        return self.fixture_position[2] + self.options.pocket_depth_m
 
     @property
     def top_z(self):
         """World height of the housing's top face."""
-        return self.ledge_z + self.lip_depth_m
+        return self.ledge_z + self.options.lip_depth_m
 
     def tool_substitutions(self):
         """Return the piece's box sizes and sector centres for the tool fragment."""
-        values = {'PIECE_INRADIUS': self.piece_inradius_m,
-                  'PIECE_EDGE': 2.0 * self.piece_inradius_m * math.tan(HALF_SECTOR_RAD),
-                  'PIECE_LENGTH': self.piece_length_m, 'PIECE_MID': self.piece_length_m / 2}
+        o = self.options
+        values = {'PIECE_INRADIUS': o.piece_inradius_m,
+                  'PIECE_EDGE': 2.0 * o.piece_inradius_m * math.tan(HALF_SECTOR_RAD),
+                  'PIECE_LENGTH': o.piece_length_m, 'PIECE_MID': o.piece_length_m / 2}
         for k in range(SIDES):
             normal_rad = HALF_SECTOR_RAD + k * SECTOR_RAD
-            values[f'PIECE_SECTOR_{k}_X'] = self.piece_inradius_m / 2 * math.cos(normal_rad)
-            values[f'PIECE_SECTOR_{k}_Y'] = self.piece_inradius_m / 2 * math.sin(normal_rad)
+            values[f'PIECE_SECTOR_{k}_X'] = o.piece_inradius_m / 2 * math.cos(normal_rad)
+            values[f'PIECE_SECTOR_{k}_Y'] = o.piece_inradius_m / 2 * math.sin(normal_rad)
         return values
 
     def contact_links(self):
@@ -136,18 +127,19 @@ class PentagonPuzzle(OffsetRotatedTask):
 
     def build(self, client, robot):
         """Create the housing (pocket, ledge, chamfered lip, floor) and soft piece contact."""
+        o = self.options
         pocket_vertex_rad = tool_x_angle_rad(self.home_pose()[:3, :3])
         wall_m = 0.008
         lip_sides = 16
-        boxes = polygon_hole_boxes(SIDES, self.pocket_inradius_m,
+        boxes = polygon_hole_boxes(SIDES, o.pocket_inradius_m,
                                    pocket_vertex_rad + HALF_SECTOR_RAD, 0.0,
-                                   self.pocket_depth_m, wall_m + self.lip_radius_m
-                                   - self.pocket_inradius_m)
-        boxes += polygon_hole_boxes(lip_sides, self.lip_radius_m, 0.0, self.pocket_depth_m,
+                                   o.pocket_depth_m, wall_m + o.lip_radius_m
+                                   - o.pocket_inradius_m)
+        boxes += polygon_hole_boxes(lip_sides, o.lip_radius_m, 0.0, o.pocket_depth_m,
                                     self.top_z - self.fixture_position[2], wall_m,
-                                    self.lip_chamfer_m)
+                                    o.lip_chamfer_m)
         housing = static_boxes(client, self.fixture_position, boxes, (0.55, 0.6, 0.65, 1.0))
-        floor_half_m = self.lip_radius_m + wall_m
+        floor_half_m = o.lip_radius_m + wall_m
         floor = pybullet.createCollisionShape(pybullet.GEOM_BOX,
                                               halfExtents=[floor_half_m, floor_half_m, 0.005],
                                               physicsClientId=client)
@@ -156,12 +148,13 @@ class PentagonPuzzle(OffsetRotatedTask):
             rgbaColor=(0.12, 0.12, 0.14, 1.0), physicsClientId=client)
         self.bodies = housing + [static_body(client, self.fixture_position - [0, 0, 0.005],
                                              floor, floor_visual)]
-        soft_contacts(client, robot, 'piece', self.bodies, self.contact_stiffness_n_m,
-                      self.friction)
+        soft_contacts(client, robot, 'piece', self.bodies, o.contact_stiffness_n_m,
+                      o.friction)
 
     def home_pose(self):
         """Piece end face ``approach_gap_m`` above the lip's centre, rotation matching."""
-        return tool_down_pose([*self.fixture_position[:2], self.top_z + self.approach_gap_m])
+        return tool_down_pose([*self.fixture_position[:2],
+                               self.top_z + self.options.approach_gap_m])
 
     def rotation_error_rad(self, robot):
         """Return the piece's rotation from the pocket's, wrapped to +-36 degrees."""
@@ -177,6 +170,6 @@ class PentagonPuzzle(OffsetRotatedTask):
         depth_m = self.ledge_z - tip[2]
         lateral_m = np.linalg.norm(tip[:2] - self.fixture_position[:2])
         error_deg = math.degrees(self.rotation_error_rad(robot))
-        return depth_m >= self.insertion_depth_m, (
+        return depth_m >= self.options.insertion_depth_m, (
             f'piece {depth_m * 1e3:.2f} mm into the pocket, {lateral_m * 1e3:.2f} mm off its '
             f'axis, rotation {error_deg:+.1f} deg off the pocket')

@@ -107,31 +107,22 @@ class SunGear(OffsetRotatedTask):
         o = self.options = options
         self._set_start(o)
         module_m = o.module_m
-        self.module_m = module_m
-        self.backlash_m = o.backlash_m
         self.tooth_width_m = (math.pi * module_m - o.backlash_m) / 2.0
         self.sun_pitch_radius_m = module_m * SUN_TEETH / 2.0
         self.sun_tip_radius_m = self.sun_pitch_radius_m + ADDENDUM * module_m
         self.planet_pitch_radius_m = module_m * PLANET_TEETH / 2.0
         self.centre_distance_m = self.sun_pitch_radius_m + self.planet_pitch_radius_m
         self.hub_radius_m = self.sun_tip_radius_m + o.hub_clearance_m / 2.0
-        self.sun_length_m = o.sun_length_m
-        self.planet_face_width_m = o.planet_face_width_m
-        self.planet_friction_nm = o.planet_friction_nm
-        self.hub_depth_m = o.hub_depth_m
-        self.insertion_depth_m = o.insertion_depth_m
-        self.contact_stiffness_n_m = o.contact_stiffness_n_m
-        self.friction = o.friction
 
     @property
     def planet_top_z(self):
         """World height of the planets' top faces, where the sun meets them."""
-        return self.fixture_position[2] + PLANET_FLOAT_M + self.planet_face_width_m
+        return self.fixture_position[2] + PLANET_FLOAT_M + self.options.planet_face_width_m
 
     @property
     def top_z(self):
         """World height of the hub plate's top face."""
-        return self.planet_top_z + PLATE_GAP_M + self.hub_depth_m
+        return self.planet_top_z + PLATE_GAP_M + self.options.hub_depth_m
 
     def planet_centre(self, k):
         """Return the world (x, y) of planet ``k``'s axis (planet 0 on world +x)."""
@@ -154,9 +145,10 @@ class SunGear(OffsetRotatedTask):
 
     def tool_substitutions(self):
         """Return the sun's hub and tooth sizes and tooth centres for the tool fragment."""
-        root_m = self.sun_pitch_radius_m - DEDENDUM * self.module_m
-        values = {'SUN_ROOT_RADIUS': root_m, 'SUN_LENGTH': self.sun_length_m,
-                  'SUN_MID': self.sun_length_m / 2.0,
+        o = self.options
+        root_m = self.sun_pitch_radius_m - DEDENDUM * o.module_m
+        values = {'SUN_ROOT_RADIUS': root_m, 'SUN_LENGTH': o.sun_length_m,
+                  'SUN_MID': o.sun_length_m / 2.0,
                   'SUN_TOOTH_RADIAL': self.sun_tip_radius_m - root_m,
                   'SUN_TOOTH_WIDTH': self.tooth_width_m}
         middle_m = (root_m + self.sun_tip_radius_m) / 2.0
@@ -171,6 +163,7 @@ class SunGear(OffsetRotatedTask):
 
     def build(self, client, robot):
         """Create the carrier floor, the hub plate and the three free planets."""
+        o = self.options
         plate_bottom_m = self.planet_top_z + PLATE_GAP_M - self.fixture_position[2]
         wall_m = self.centre_distance_m + self.planet_pitch_radius_m + 0.01 - self.hub_radius_m
         self.hub_plate = static_boxes(client, self.fixture_position, polygon_hole_boxes(
@@ -182,14 +175,15 @@ class SunGear(OffsetRotatedTask):
             (0.12, 0.12, 0.14, 1.0))
         self.planets = [self._planet(client, k) for k in range(PLANETS)]
         self.bodies = self.hub_plate + floor + self.planets
-        soft_contacts(client, robot, 'sun', self.bodies, self.contact_stiffness_n_m,
-                      self.friction)
+        soft_contacts(client, robot, 'sun', self.bodies, o.contact_stiffness_n_m,
+                      o.friction)
 
     def _planet(self, client, k):
         """Return a planet: a static pin (visual only) and the gear on a revolute joint."""
-        length_m = self.planet_face_width_m
-        root_m = self.planet_pitch_radius_m - DEDENDUM * self.module_m
-        boxes = _gear_tooth_boxes(PLANET_TEETH, self.module_m, self.tooth_width_m, length_m,
+        o = self.options
+        length_m = o.planet_face_width_m
+        root_m = self.planet_pitch_radius_m - DEDENDUM * o.module_m
+        boxes = _gear_tooth_boxes(PLANET_TEETH, o.module_m, self.tooth_width_m, length_m,
                                   0.0)
         types = [pybullet.GEOM_CYLINDER] + [pybullet.GEOM_BOX] * len(boxes)
         shapes = {'shapeTypes': types, 'radii': [root_m] + [0.0] * len(boxes),
@@ -222,12 +216,13 @@ class SunGear(OffsetRotatedTask):
                                    physicsClientId=client)
         # Joint friction: a velocity motor holding zero speed with at most this torque.
         pybullet.setJointMotorControl2(body, 0, pybullet.VELOCITY_CONTROL, targetVelocity=0.0,
-                                       force=self.planet_friction_nm, physicsClientId=client)
+                                       force=o.planet_friction_nm, physicsClientId=client)
         return body
 
     def home_pose(self):
         """Sun bottom face ``approach_gap_m`` above the hub's centre, rotation meshing."""
-        return tool_down_pose([*self.fixture_position[:2], self.top_z + self.approach_gap_m])
+        return tool_down_pose([*self.fixture_position[:2],
+                               self.top_z + self.options.approach_gap_m])
 
     def planet_rotations_rad(self, client):
         """Return how far each planet has turned from its start (rad)."""
@@ -240,6 +235,6 @@ class SunGear(OffsetRotatedTask):
         depth_m = self.planet_top_z - tip[2]
         lateral_m = np.linalg.norm(tip[:2] - self.fixture_position[:2])
         turned = ', '.join(f'{math.degrees(a):+.1f}' for a in self.planet_rotations_rad(client))
-        return depth_m >= self.insertion_depth_m, (
+        return depth_m >= self.options.insertion_depth_m, (
             f'sun {depth_m * 1e3:.2f} mm into the planets, {lateral_m * 1e3:.2f} mm off the '
             f'axis; planets turned {turned} deg')

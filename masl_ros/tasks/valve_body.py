@@ -57,18 +57,8 @@ class ValveBody(Task):
         o = self.options = options
         self.plug_radius_m = o.plug_diameter_m / 2.0
         self.hole_radius_m = self.plug_radius_m + o.clearance_m / 2.0
-        self.chamfer_m = o.chamfer_m
-        self.hole_depth_m = o.hole_depth_m
-        self.hole_pitch_m = o.hole_pitch_m
-        self.target_hole = o.target_hole
         self.body_position = np.asarray(o.body_position, dtype=float)
-        self.approach_gap_m = o.approach_gap_m
-        self.offset_range_m = o.offset_range_m
         self.nominal_offset_xy_m = np.asarray(o.nominal_offset_xy_m, dtype=float)
-        self.insertion_depth_m = o.insertion_depth_m
-        self.contact_stiffness_n_m = o.contact_stiffness_n_m
-        self.friction = o.friction
-        self.collision_margin_m = o.collision_margin_m
         self.plug_length_m = 0.04
 
     def tool_substitutions(self):
@@ -82,40 +72,44 @@ class ValveBody(Task):
 
     def hole_centre(self, hole):
         """Return the world (x, y) of receptor hole ``hole`` (0, 1, 2)."""
-        return self.body_position[:2] + np.array([(hole - 1) * self.hole_pitch_m, 0.0])
+        return self.body_position[:2] + np.array([(hole - 1) * self.options.hole_pitch_m, 0.0])
 
     @property
     def top_z(self):
         """World height of the valve body's top face."""
-        return self.body_position[2] + self.hole_depth_m
+        return self.body_position[2] + self.options.hole_depth_m
 
     def build(self, client, robot):
         """Create the body (16-sector holes, 45 degree chamfers) and soft plug contact."""
-        centres = [(k - 1) * self.hole_pitch_m for k in range(3)]
+        o = self.options
+        centres = [(k - 1) * o.hole_pitch_m for k in range(3)]
         self.bodies = holed_plate(client, self.body_position, [(x, 0.0) for x in centres],
-                                  self.hole_radius_m, self.hole_pitch_m / 2.0,
-                                  self.hole_depth_m, self.chamfer_m, self.collision_margin_m)
-        soft_contacts(client, robot, 'plug', self.bodies, self.contact_stiffness_n_m,
-                      self.friction)
+                                  self.hole_radius_m, o.hole_pitch_m / 2.0,
+                                  o.hole_depth_m, o.chamfer_m, o.collision_margin_m)
+        soft_contacts(client, robot, 'plug', self.bodies, o.contact_stiffness_n_m,
+                      o.friction)
 
     def home_pose(self):
         """Plug tip ``approach_gap_m`` above the centre of the target hole."""
-        return tool_down_pose([*self.hole_centre(self.target_hole),
-                               self.top_z + self.approach_gap_m])
+        o = self.options
+        return tool_down_pose([*self.hole_centre(o.target_hole),
+                               self.top_z + o.approach_gap_m])
 
     def start_pose(self, rng):
         """Home pose shifted by the nominal offset plus the random lateral offset."""
+        o = self.options
         pose = self.home_pose()
-        offset = self.nominal_offset_xy_m + rng.uniform(-self.offset_range_m,
-                                                        self.offset_range_m, size=2)
+        offset = self.nominal_offset_xy_m + rng.uniform(-o.offset_range_m,
+                                                        o.offset_range_m, size=2)
         pose[:2, 3] += offset
         return pose
 
     def is_assembled(self, client, robot):
         """Plug tip inside the target hole and at least the insertion depth down."""
+        o = self.options
         tip, _ = robot.tcp_pose()
         depth_m = self.top_z - tip[2]
-        lateral_m = np.linalg.norm(tip[:2] - self.hole_centre(self.target_hole))
-        assembled = depth_m >= self.insertion_depth_m and lateral_m < self.hole_radius_m
+        lateral_m = np.linalg.norm(tip[:2] - self.hole_centre(o.target_hole))
+        assembled = depth_m >= o.insertion_depth_m and lateral_m < self.hole_radius_m
         return assembled, f'plug tip {depth_m * 1e3:.2f} mm deep, {lateral_m * 1e3:.2f} mm ' \
                           f'off the hole axis'
