@@ -214,3 +214,67 @@ def test_a_result_that_fails_the_callers_check_is_refused_with_its_reason():
     assert dispatcher.cells == {'a': True}   # still busy: its real answer is still due
     assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'a',
                               check=lambda job: '').status is ResultStatus.NEW
+
+
+def _sent(sends):
+    return [(s.cell_id, s.attempt.trial_id) for s in sends]
+
+
+def test_a_cell_of_depth_two_is_sent_the_next_attempt_while_it_runs_one():
+    dispatcher = Dispatcher(['a'], timeout_s=10.0, depth=2)
+    dispatcher.submit(jobs(3))
+    assert _sent(dispatcher.assign(0.0)) == [('a', 'g0-c0-m0'), ('a', 'g0-c0-m1')]
+    dispatcher.receive(('run', 'g0-c0-m0', 0), 'a')
+    assert _sent(dispatcher.assign(1.0)) == [('a', 'g0-c0-m2')]
+
+
+def test_idle_cells_are_served_before_a_busy_cell_gets_a_second_attempt():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0, depth=2)
+    dispatcher.submit(jobs(5))
+    assert _sent(dispatcher.assign(0.0)) == [
+        ('a', 'g0-c0-m0'), ('b', 'g0-c0-m1'), ('a', 'g0-c0-m2'), ('b', 'g0-c0-m3')]
+
+
+def test_the_last_attempts_of_a_batch_wait_for_a_free_cell_instead_of_queueing_behind_one():
+    dispatcher = Dispatcher(['a', 'b', 'c'], timeout_s=10.0, depth=2)
+    dispatcher.submit(jobs(5))
+    # 3 to the idle cells; of the 2 left, fewer than one per cell: not sent ahead.
+    assert [cell for cell, _ in _sent(dispatcher.assign(0.0))] == ['a', 'b', 'c']
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    assert _sent(dispatcher.assign(1.0)) == [('b', 'g0-c0-m3')]
+
+
+def test_an_attempt_queued_behind_another_has_a_timeout_for_each():
+    dispatcher = Dispatcher(['a'], timeout_s=10.0, depth=2)
+    dispatcher.submit(jobs(2))
+    dispatcher.assign(0.0)
+    dispatcher.receive(('run', 'g0-c0-m0', 0), 'a')
+    assert dispatcher.assign(19.9) == []   # m1 was sent to wait behind m0: 2 x 10 s
+    [resend] = dispatcher.assign(20.0)
+    assert (resend.cell_id, resend.attempt.trial_id, resend.n_sends) == ('a', 'g0-c0-m1', 2)
+
+
+def test_a_cell_that_times_out_gives_up_every_attempt_it_holds_in_order():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0, depth=2)
+    dispatcher.submit(jobs(5))
+    dispatcher.assign(0.0)   # a: m0, m2; b: m1, m3; m4 waits
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    dispatcher.receive(('run', 'g0-c0-m3', 0), 'b')
+    sends = dispatcher.assign(10.0)
+    assert _sent(sends) == [('b', 'g0-c0-m0'), ('b', 'g0-c0-m2')]
+    assert [send.reason for send in sends] == ['no result from cell a in 10 s'] * 2
+
+
+def test_a_cell_that_leaves_gives_up_every_attempt_it_holds():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0, depth=2)
+    dispatcher.submit(jobs(5))
+    dispatcher.assign(0.0)   # a: m0, m2; b: m1, m3; m4 waits
+    dispatcher.remove_cell('a')
+    dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
+    dispatcher.receive(('run', 'g0-c0-m3', 0), 'b')
+    assert _sent(dispatcher.assign(1.0)) == [('b', 'g0-c0-m0'), ('b', 'g0-c0-m2')]
+
+
+def test_a_depth_below_one_is_refused():
+    with pytest.raises(ValueError, match='depth must be an integer >= 1'):
+        Dispatcher(['a'], depth=0)

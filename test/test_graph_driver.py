@@ -231,7 +231,12 @@ def test_a_relative_store_path_is_resolved_and_logged_as_an_absolute_path(
 
 @pytest.fixture
 def idle_driver(in_process, tmp_path):
-    """Start a driver whose only cell, the probe, takes attempts and never answers them."""
+    """
+    Start a driver whose only cell, the probe, takes attempts and never answers them.
+
+    Returns the first attempt sent (with the default attempts_per_cell, one more is sent
+    ahead of it).
+    """
     store_path = str(tmp_path / 'trials.db')
     probe = in_process.plain_node('probe')
     requests = Inbox(probe, GeneSequence, '/probe/gene_sequence', TRIAL_QOS)
@@ -240,7 +245,7 @@ def idle_driver(in_process, tmp_path):
     logs = Inbox(probe, Log, '/rosout', ROSOUT_QOS)
     publisher = probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
     wait_for_subscriber(publisher)
-    (request,) = requests.wait_for(1, 30.0)
+    request = requests.wait_for(1, 30.0)[0]
     return driver, publisher, logs, store_path, request
 
 
@@ -252,6 +257,22 @@ def result(request, outcome=TrialResult.SUCCESS, time_s=1.5, **changes):
               'genes': request.genes, 'outcome': outcome, 'time_s': time_s,
               'mean_force_n': 4.0, 'peak_force_n': 6.0, 'stages_completed': 1}
     return TrialResult(**{**fields, **changes})
+
+
+def test_a_cell_holds_attempts_per_cell_attempts_and_gets_the_next_when_it_answers_one(
+        in_process, tmp_path):
+    probe = in_process.plain_node('probe')
+    requests = Inbox(probe, GeneSequence, '/probe/gene_sequence', TRIAL_QOS)
+    publisher = probe.create_publisher(TrialResult, RESULTS_TOPIC, TRIAL_QOS)
+    in_process.add(GaDriver, parameters={
+        'run_id': 'ahead', 'store_path': str(tmp_path / 'trials.db'), 'cells': ['probe'],
+        'attempts_per_cell': 3, **small_run()})
+    wait_for_subscriber(publisher)
+    first = requests.wait_for(3, 30.0)[0]
+    time.sleep(1.0)   # 10 dispatch periods: nothing more while the cell holds three
+    assert len(requests.messages) == 3
+    publisher.publish(result(first))
+    requests.wait_for(4, 30.0)
 
 
 def test_a_malformed_result_is_logged_and_dropped_without_touching_the_store(idle_driver):

@@ -4,6 +4,7 @@ import threading
 import time
 
 import numpy as np
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
 
@@ -75,7 +76,13 @@ PARAMETERS = (
               choices=('verified', 'model')),
     ParamSpec('attempt_timeout_s', 60.0, 'Send an attempt again after this long without '
               'a result, wall s.', 0.1, 86400.0),
-    ParamSpec('dispatch_period_s', 0.02, 'How often free cells are given work, s.', 0.001, 10.0),
+    ParamSpec('attempts_per_cell', 2, 'Attempts a cell holds at once: the one it runs and the '
+              'ones sent ahead to wait behind it, so it starts the next without a round trip '
+              "to this driver (1: one at a time). At most the cell's max_queued_attempts.",
+              minimum=1, maximum=100),
+    ParamSpec('dispatch_period_s', 0.1, 'How often the driver looks for cells that joined or '
+              'left and for attempts without a result in time, s. A result, and a cell '
+              'starting to listen, are answered at once.', 0.001, 10.0),
     ParamSpec('assist', 'none', 'Child selection from generation warmup_generations on.',
               choices=('none', 'model_ranked', 'quality_gated')),
     ParamSpec('warmup_generations', 3, 'Unassisted generations first.', minimum=0,
@@ -148,6 +155,8 @@ class GaDriver(Node):
             f'{self.holder.describe()}')
         self._publish_best()
         self._log_selection()
+        if not self.driver.done:
+            self._discover_cells()   # the cells' topics now: each is served once it matches
 
     def _take_lease(self):
         """Hold the run's lease in the store (return whom it took it over from), or refuse."""
@@ -194,7 +203,8 @@ class GaDriver(Node):
                                  p['task'], timeout_s=p['attempt_timeout_s'],
                                  verify=self._verify_settings(),
                                  predict_scores=self.model.predict_scores,
-                                 rank_by_model=p['verify_rank'] == 'model')
+                                 rank_by_model=p['verify_rank'] == 'model',
+                                 cell_depth=p['attempts_per_cell'])
         except RunConfigMismatch as error:
             raise ParameterError(str(error)) from error
         self.ga = self.driver.ga
@@ -243,8 +253,10 @@ class GaDriver(Node):
             cell_id = namespace.strip('/')
             if cell_id not in self._cell_topics:
                 topic = in_namespace(cell_id, GENE_SEQUENCE)
-                self._cell_topics[cell_id] = self.create_publisher(GeneSequence, topic,
-                                                                   TRIAL_QOS)
+                # A cell that starts listening is given work at once, not at the next period.
+                self._cell_topics[cell_id] = self.create_publisher(
+                    GeneSequence, topic, TRIAL_QOS, event_callbacks=PublisherEventCallbacks(
+                        matched=lambda _: self._dispatch()))
         known = self.driver.dispatcher.cells
         for cell_id, topic in self._cell_topics.items():
             listening = topic.get_subscription_count() > 0

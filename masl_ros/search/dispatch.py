@@ -2,12 +2,15 @@
 Attempt bookkeeping for a driver: free/busy cells, sends, time-outs and result matching.
 
 No ROS and no clock of its own: the caller passes monotonic seconds, so behaviour is
-deterministic. Each cell runs one attempt at a time.
+deterministic. A cell holds up to ``depth`` attempts: the one it runs and the ones waiting
+behind it, so it starts the next without waiting for a round trip to the driver.
 """
 
 from collections import deque
 from dataclasses import dataclass
 import enum
+
+from masl_ros.checks import check_count
 
 
 class ResultStatus(enum.Enum):
@@ -53,22 +56,29 @@ class Dispatcher:
     """
     Assigns submitted attempts (anything with a ``.key``) to free cells and matches results.
 
-    An attempt with no result ``timeout_s`` after it was sent is sent again, to another
-    free cell if there is one, else to the same. The first result of an attempt counts,
-    whichever send it answers; every later one is a duplicate. A cell whose send timed
-    out is *silent* (dead, or stuck) and gets no new attempt while another cell still
-    answers; any result from it makes it a normal cell again.
+    A cell is free while it holds fewer than ``depth`` attempts; the least loaded free cell
+    is served first, and a busy cell is sent one more only while the queue has at least
+    one attempt per cell (so the last attempts of a batch wait for whichever cell frees
+    first). An attempt is given ``timeout_s`` for each attempt its cell held at its send,
+    itself included (it waits behind those). One not answered by then is sent again, to
+    another free cell if there is one, else to the same, and every attempt its cell holds
+    goes with it. The first result of an attempt counts, whichever send it answers; every
+    later one is a duplicate. A cell whose send timed out is *silent* (dead, or stuck) and
+    gets no new attempt while another cell still answers; any result from it makes it a
+    normal cell again.
 
     Provenance: a result for an open attempt counts only from a cell the attempt was sent
     to (any of its sends) and only if the caller's ``check`` passes; anything else is
     refused (``ResultStatus.REFUSED``) and changes nothing but the counts.
     """
 
-    def __init__(self, cell_ids=(), timeout_s: float = 60.0):
+    def __init__(self, cell_ids=(), timeout_s: float = 60.0, depth: int = 1):
         if not timeout_s > 0:
             raise ValueError(f'timeout_s must be > 0, got {timeout_s!r}')
         self.timeout_s = timeout_s
-        self._cells = {}          # cell id -> (key, sent_at_s) of its current send, or None
+        check_count('depth', depth, 1)
+        self.depth = depth
+        self._cells = {}          # cell id -> [(key, deadline_s)] it holds, oldest first
         self._open = {}           # key -> attempt, submitted and without a result
         self._queue = deque()     # keys to send, re-sends first
         self._avoid = {}          # key -> cell ids that timed out on it
@@ -84,19 +94,18 @@ class Dispatcher:
 
     def add_cell(self, cell_id: str) -> None:
         """Make a cell known (free); a known cell is left as it is."""
-        self._cells.setdefault(cell_id, None)
+        self._cells.setdefault(cell_id, [])
 
     def remove_cell(self, cell_id: str) -> None:
-        """Forget a cell; its attempt in flight, if any, is queued to be sent again."""
+        """Forget a cell; its attempts in flight, if any, are queued to be sent again."""
         self._silent.discard(cell_id)
-        send = self._cells.pop(cell_id, None)
-        if send is not None and self._current.get(send[0]) == cell_id:
-            self._queue_again(send[0], f'cell {cell_id} left the graph')
+        self._queue_held_again(cell_id, self._cells.pop(cell_id, []),
+                               f'cell {cell_id} left the graph')
 
     @property
     def cells(self) -> dict:
         """Map each cell id to whether it is busy."""
-        return {cell_id: send is not None for cell_id, send in self._cells.items()}
+        return {cell_id: bool(held) for cell_id, held in self._cells.items()}
 
     @property
     def n_open(self) -> int:
@@ -122,12 +131,13 @@ class Dispatcher:
         sends = []
         while self._queue:
             free = self._free_cells()
-            if not free:
+            if not free or (self._cells[free[0]] and len(self._queue) < len(self._cells)):
                 break
             key = self._queue.popleft()
             avoid = self._avoid.get(key, ())
             cell_id = next((c for c in free if c not in avoid), free[0])
-            self._cells[cell_id] = (key, now_s)
+            held = self._cells[cell_id]
+            held.append((key, now_s + self.timeout_s * (len(held) + 1)))
             self._current[key] = cell_id
             self._sent_to.setdefault(key, set()).add(cell_id)
             self._n_sends[key] += 1
@@ -136,8 +146,13 @@ class Dispatcher:
         return sends
 
     def _free_cells(self) -> list:
-        """Free cells to send to: silent ones (last send timed out) only if all are silent."""
-        free = [c for c, send in self._cells.items() if send is None]
+        """
+        Free cells to send to, least loaded first.
+
+        Silent ones (last send timed out) only if all are silent.
+        """
+        free = sorted((c for c, held in self._cells.items() if len(held) < self.depth),
+                      key=lambda c: len(self._cells[c]))
         answering = [c for c in free if c not in self._silent]
         if answering or len(self._silent & self._cells.keys()) < len(self._cells):
             return answering
@@ -162,9 +177,8 @@ class Dispatcher:
             if problem:
                 return self._receipt(ResultStatus.REFUSED, None, problem)
         self._silent.discard(cell_id)
-        send = self._cells.get(cell_id)
-        if send is not None and send[0] == key:
-            self._cells[cell_id] = None
+        held = self._cells.get(cell_id, [])
+        held[:] = [send for send in held if send[0] != key]
         if key in self._done:
             return self._receipt(ResultStatus.DUPLICATE, None)
         attempt = self._open.pop(key, None)
@@ -184,18 +198,21 @@ class Dispatcher:
         return Receipt(status, attempt, reason)
 
     def _expire(self, now_s):
-        for cell_id, send in self._cells.items():
-            if send is None or now_s - send[1] < self.timeout_s:
+        for cell_id, held in self._cells.items():
+            expired = [key for key, deadline_s in held if now_s >= deadline_s]
+            if not expired:
                 continue
-            key = send[0]
-            self._cells[cell_id] = None
+            self._cells[cell_id] = []
             self._silent.add(cell_id)
-            if key in self._open and self._current.get(key) == cell_id:
+            for key in expired:
                 self._avoid.setdefault(key, set()).add(cell_id)
-                self._queue_again(key, f'no result from cell {cell_id} in {self.timeout_s:g} s')
+            self._queue_held_again(cell_id, held,
+                                   f'no result from cell {cell_id} in {self.timeout_s:g} s')
 
-    def _queue_again(self, key, reason):
-        """Queue an attempt in flight to be sent again first, and keep why."""
-        del self._current[key]
-        self._resend_reason[key] = reason
-        self._queue.appendleft(key)
+    def _queue_held_again(self, cell_id, held, reason):
+        """Queue a cell's attempts in flight to be sent again first, in order, and keep why."""
+        for key, _ in reversed(held):
+            if key in self._open and self._current.get(key) == cell_id:
+                del self._current[key]
+                self._resend_reason[key] = reason
+                self._queue.appendleft(key)

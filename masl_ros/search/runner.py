@@ -112,12 +112,13 @@ class Driver:
     settings' points (``masl_ros.search.verification``) and ``answer`` is the last verdict's.
     ``predict_scores(genes) -> scores`` (the model), when given, adds the model's best
     predicted logged sequence to each verification set; with ``rank_by_model`` it also
-    ranks the verified candidates (the model as a denoiser).
+    ranks the verified candidates (the model as a denoiser). A cell holds up to
+    ``cell_depth`` attempts at once (``dispatch.Dispatcher``'s depth).
     """
 
     def __init__(self, store, run_id: str, config, strategy=None, task: str = '',
                  cell_ids=(), timeout_s: float = 60.0, clock=time.time, verify=None,
-                 predict_scores=None, rank_by_model: bool = False):
+                 predict_scores=None, rank_by_model: bool = False, cell_depth: int = 1):
         self.store = store
         self.run_id = run_id
         self.task = task
@@ -125,7 +126,7 @@ class Driver:
         self._predict_scores = predict_scores
         self._rank = predict_scores if rank_by_model else None
         self.ga, self.replayed = resume_ga(store, run_id, config, strategy, task, verify)
-        self.dispatcher = Dispatcher(cell_ids, timeout_s)
+        self.dispatcher = Dispatcher(cell_ids, timeout_s, cell_depth)
         self._clock = clock
         self._sent_at = {}
         self._held = []   # counted results the store was too busy to take, oldest first
