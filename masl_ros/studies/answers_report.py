@@ -17,7 +17,8 @@ from masl_ros.trial import CHILD
 # Issue 11's comparison: the study of each budget (attempts, verification included), per task.
 COMPARISONS = {
     'valve_body': {440: 'valve_body_440', 1100: 'valve_body_1100', 4400: 'valve_body'},
-    'puzzle_2param': {440: 'puzzle_2param_440', 1100: 'puzzle_2param_1100'},
+    'puzzle_2param': {440: 'puzzle_2param_440', 1100: 'puzzle_2param_1100',
+                      4400: 'puzzle_2param_4400'},
 }
 COMPARE_ARMS = ('paper', 'paper_model_ranked', 'random', 'tpe', 'cmaes', 'cmaes_model_ranked')
 REFERENCE_ARM = 'paper_model_ranked'   # the project's best configuration (issue 8)

@@ -55,6 +55,11 @@ STUDIES = {
     'puzzle_2param_1100': {'params': 'pentagon_puzzle_2param.yaml',
                            'n_generations': 15, 'ga': {'n_clans': 2},
                            'verify': VerifySettings(repeats=20), 'hidden': (10,)},
+    # And at the valve body's budget: 4 clans x 11 x 5 repeats x 18 generations = 3960 GA
+    # attempts, verification after generations 5, 11, 17 (<= 6 x 20 each): <= 4400 in all.
+    'puzzle_2param_4400': {'params': 'pentagon_puzzle_2param.yaml', 'n_generations': 18,
+                           'ga': {'n_clans': 4, 'n_repeats': 5},
+                           'verify': VerifySettings(repeats=20, every=6), 'hidden': (10,)},
     # Issue 12: the paper's full puzzle (Fig. 5-6, Table I) and sun gear (Fig. 11-12, Table
     # III), 1 clan x 11 x 3 repeats x 12 generations = 396 GA attempts, verification after
     # generations 3, 7, 11 (<= 3 candidates x 20); the model's quality after every generation.
