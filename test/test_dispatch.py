@@ -21,11 +21,16 @@ def jobs(n):
     return [Job(f'g0-c0-m{i}') for i in range(n)]
 
 
+def sent(sends):
+    """Return (cell, trial id) of each send."""
+    return [(s.cell_id, s.attempt.trial_id) for s in sends]
+
+
 def test_attempts_go_to_free_cells_only_and_the_rest_wait():
     dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
     dispatcher.submit(jobs(3))
     sends = dispatcher.assign(now_s=0.0)
-    assert [(s.cell_id, s.attempt.trial_id) for s in sends] == [
+    assert sent(sends) == [
         ('a', 'g0-c0-m0'), ('b', 'g0-c0-m1')]
     assert dispatcher.cells == {'a': True, 'b': True}
     assert dispatcher.assign(now_s=1.0) == []
@@ -38,7 +43,7 @@ def test_a_cell_that_reports_becomes_free_and_gets_the_next_attempt():
     receipt = dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
     assert receipt.status is ResultStatus.NEW and receipt.attempt.trial_id == 'g0-c0-m1'
     assert dispatcher.cells == {'a': True, 'b': False}
-    assert [(s.cell_id, s.attempt.trial_id) for s in dispatcher.assign(1.0)] == [
+    assert sent(dispatcher.assign(1.0)) == [
         ('b', 'g0-c0-m2')]
 
 
@@ -162,7 +167,7 @@ def test_a_silent_cell_gets_no_new_attempt_while_another_answers():
     dispatcher.assign(1.0)                       # m2 -> b
     dispatcher.receive(('run', 'g0-c0-m2', 0), 'b')
     sends = dispatcher.assign(6.0)               # a timed out on m0: m0 again, to b
-    assert [(s.cell_id, s.attempt.trial_id) for s in sends] == [('b', 'g0-c0-m0')]
+    assert sent(sends) == [('b', 'g0-c0-m0')]
     assert dispatcher.cells == {'a': False, 'b': True}  # a is free but silent: m3 waits
     dispatcher.receive(('run', 'g0-c0-m0', 0), 'b')
     assert [s.cell_id for s in dispatcher.assign(7.0)] == ['b']
@@ -183,7 +188,7 @@ def test_a_late_result_makes_a_silent_cell_eligible_again():
     dispatcher.assign(1.0)                       # m2 -> b
     assert dispatcher.assign(5.5) == []          # a timed out: silent; b busy: m0 waits
     assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'a').status is ResultStatus.LATE
-    assert [(s.cell_id, s.attempt.trial_id) for s in dispatcher.assign(5.6)] == [
+    assert sent(dispatcher.assign(5.6)) == [
         ('a', 'g0-c0-m3')]
 
 
@@ -216,22 +221,18 @@ def test_a_result_that_fails_the_callers_check_is_refused_with_its_reason():
                               check=lambda job: '').status is ResultStatus.NEW
 
 
-def _sent(sends):
-    return [(s.cell_id, s.attempt.trial_id) for s in sends]
-
-
 def test_a_cell_of_depth_two_is_sent_the_next_attempt_while_it_runs_one():
     dispatcher = Dispatcher(['a'], timeout_s=10.0, depth=2)
     dispatcher.submit(jobs(3))
-    assert _sent(dispatcher.assign(0.0)) == [('a', 'g0-c0-m0'), ('a', 'g0-c0-m1')]
+    assert sent(dispatcher.assign(0.0)) == [('a', 'g0-c0-m0'), ('a', 'g0-c0-m1')]
     dispatcher.receive(('run', 'g0-c0-m0', 0), 'a')
-    assert _sent(dispatcher.assign(1.0)) == [('a', 'g0-c0-m2')]
+    assert sent(dispatcher.assign(1.0)) == [('a', 'g0-c0-m2')]
 
 
 def test_idle_cells_are_served_before_a_busy_cell_gets_a_second_attempt():
     dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0, depth=2)
     dispatcher.submit(jobs(5))
-    assert _sent(dispatcher.assign(0.0)) == [
+    assert sent(dispatcher.assign(0.0)) == [
         ('a', 'g0-c0-m0'), ('b', 'g0-c0-m1'), ('a', 'g0-c0-m2'), ('b', 'g0-c0-m3')]
 
 
@@ -239,9 +240,9 @@ def test_the_last_attempts_of_a_batch_wait_for_a_free_cell_instead_of_queueing_b
     dispatcher = Dispatcher(['a', 'b', 'c'], timeout_s=10.0, depth=2)
     dispatcher.submit(jobs(5))
     # 3 to the idle cells; of the 2 left, fewer than one per cell: not sent ahead.
-    assert [cell for cell, _ in _sent(dispatcher.assign(0.0))] == ['a', 'b', 'c']
+    assert [cell for cell, _ in sent(dispatcher.assign(0.0))] == ['a', 'b', 'c']
     dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
-    assert _sent(dispatcher.assign(1.0)) == [('b', 'g0-c0-m3')]
+    assert sent(dispatcher.assign(1.0)) == [('b', 'g0-c0-m3')]
 
 
 def test_an_attempt_queued_behind_another_has_a_timeout_for_each():
@@ -261,7 +262,7 @@ def test_a_cell_that_times_out_gives_up_every_attempt_it_holds_in_order():
     dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
     dispatcher.receive(('run', 'g0-c0-m3', 0), 'b')
     sends = dispatcher.assign(10.0)
-    assert _sent(sends) == [('b', 'g0-c0-m0'), ('b', 'g0-c0-m2')]
+    assert sent(sends) == [('b', 'g0-c0-m0'), ('b', 'g0-c0-m2')]
     assert [send.reason for send in sends] == ['no result from cell a in 10 s'] * 2
 
 
@@ -272,7 +273,7 @@ def test_a_cell_that_leaves_gives_up_every_attempt_it_holds():
     dispatcher.remove_cell('a')
     dispatcher.receive(('run', 'g0-c0-m1', 0), 'b')
     dispatcher.receive(('run', 'g0-c0-m3', 0), 'b')
-    assert _sent(dispatcher.assign(1.0)) == [('b', 'g0-c0-m0'), ('b', 'g0-c0-m2')]
+    assert sent(dispatcher.assign(1.0)) == [('b', 'g0-c0-m0'), ('b', 'g0-c0-m2')]
 
 
 def test_a_depth_below_one_is_refused():

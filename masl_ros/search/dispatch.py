@@ -131,7 +131,8 @@ class Dispatcher:
         sends = []
         while self._queue:
             free = self._free_cells()
-            if not free or (self._cells[free[0]] and len(self._queue) < len(self._cells)):
+            sending_ahead = bool(free) and bool(self._cells[free[0]])   # no cell is idle
+            if not free or (sending_ahead and len(self._queue) < len(self._cells)):
                 break
             key = self._queue.popleft()
             avoid = self._avoid.get(key, ())
