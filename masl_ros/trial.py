@@ -17,6 +17,7 @@ class Outcome(enum.IntEnum):
     SEARCH_EXHAUSTED = 3
     INVALID_PARAMETERS = 4
     ERROR = 5
+    BUSY = 6   # not run: the cell's queue was full; the attempt is to be sent again
 
 
 @dataclass(frozen=True)

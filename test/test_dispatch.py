@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import pytest
 
-from masl_ros.search.dispatch import Dispatcher, ResultStatus
+from masl_ros.search.dispatch import BUSY_RETRY_S, Dispatcher, ResultStatus
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,7 @@ def test_unknown_and_duplicate_results_are_recognised_and_counted():
                         ResultStatus.UNKNOWN]
     assert dispatcher.counts == {ResultStatus.NEW: 1, ResultStatus.LATE: 0,
                                  ResultStatus.DUPLICATE: 1, ResultStatus.UNKNOWN: 2,
-                                 ResultStatus.REFUSED: 0}
+                                 ResultStatus.REFUSED: 0, ResultStatus.BUSY: 0}
 
 
 def test_a_cell_busy_with_a_cancelled_copy_is_freed_by_its_timeout():
@@ -279,3 +279,35 @@ def test_a_cell_that_leaves_gives_up_every_attempt_it_holds():
 def test_a_depth_below_one_is_refused():
     with pytest.raises(ValueError, match='depth must be an integer >= 1'):
         Dispatcher(['a'], depth=0)
+
+
+def test_an_attempt_handed_back_unrun_is_sent_again_first_when_the_cell_has_room():
+    dispatcher = Dispatcher(['a'], timeout_s=10.0, depth=3)
+    dispatcher.submit(jobs(4))
+    dispatcher.assign(0.0)   # a: m0 (running), m1 (waiting), m2 (no room: handed back)
+    receipt = dispatcher.hand_back(('run', 'g0-c0-m2', 0), 'a', 0.1, 'cell a queue full')
+    assert receipt.status is ResultStatus.BUSY and not receipt.status.counts
+    assert dispatcher.assign(0.2) == []   # a holds 2, all it has room for
+    dispatcher.receive(('run', 'g0-c0-m0', 0), 'a')
+    [resend] = dispatcher.assign(0.3)
+    assert (resend.attempt.trial_id, resend.n_sends, resend.reason) == (
+        'g0-c0-m2', 2, 'cell a queue full')
+    assert dispatcher.n_open == 3 and dispatcher.counts[ResultStatus.BUSY] == 1
+
+
+def test_a_cell_full_of_other_callers_attempts_waits_before_it_is_sent_again():
+    dispatcher = Dispatcher(['a'], timeout_s=10.0, depth=2)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    dispatcher.hand_back(('run', 'g0-c0-m0', 0), 'a', 1.0, 'cell a queue full')
+    assert dispatcher.assign(1.0 + BUSY_RETRY_S / 2) == []
+    assert sent(dispatcher.assign(1.0 + BUSY_RETRY_S)) == [('a', 'g0-c0-m0')]
+
+
+def test_a_hand_back_from_a_cell_the_attempt_was_never_sent_to_is_refused():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=10.0)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)
+    receipt = dispatcher.hand_back(('run', 'g0-c0-m0', 0), 'b', 0.1, 'full')
+    assert receipt.status is ResultStatus.REFUSED and 'never sent to cell' in receipt.reason
+    assert dispatcher.assign(0.2) == [] and dispatcher.cells == {'a': True, 'b': False}

@@ -101,9 +101,10 @@ def test_a_full_queue_answers_a_service_caller_at_once_with_the_reason(in_proces
         publisher.publish(sequence(trial_id=trial_id, genes=slow, stage_count=3))
     (refused,) = inbox.wait_for(1)
     assert refused.trial_id == 'refused' and 'queue full' in refused.detail
+    assert refused.outcome == TrialResult.BUSY   # not run: no failure to learn or store
     client = probe.create_client(RunAttempt, '/cell_q/run_attempt')
     answer = call(client, RunAttempt.Request(sequence=sequence(trial_id='by-hand')))
-    assert answer.result.outcome == TrialResult.ERROR
+    assert answer.result.outcome == TrialResult.BUSY
     assert answer.result.trial_id == 'by-hand'
     assert 'cell cell_q queue full (1 attempts waiting)' in answer.result.detail
 

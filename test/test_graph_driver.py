@@ -15,6 +15,7 @@ from std_msgs.msg import Float64MultiArray
 
 from graph_helpers import Inbox, wait_for_subscriber
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
+from masl_ros.nodes.controller import Controller
 from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import local_ros_environment, ProcessGraph, wait_until
 from masl_ros.nodes.parameters import ParameterError
@@ -273,6 +274,21 @@ def test_a_cell_holds_attempts_per_cell_attempts_and_gets_the_next_when_it_answe
     assert len(requests.messages) == 3
     publisher.publish(result(first))
     requests.wait_for(4, 30.0)
+
+
+def test_a_cell_with_a_full_queue_hands_attempts_back_and_none_is_stored_as_a_failure(
+        in_process, tmp_path):
+    # The cell holds one attempt running and one waiting; the driver sends three ahead.
+    in_process.add(Controller, namespace='cell_q', parameters={'max_queued_attempts': 1})
+    store_path = tmp_path / 'trials.db'
+    driver = in_process.add(GaDriver, parameters={
+        'run_id': 'full', 'store_path': str(store_path), 'cells': ['cell_q'],
+        'attempts_per_cell': 3, **small_run(n_generations=2)})
+    wait_until(lambda: driver.ga.done, 120.0, 'the run to finish')
+    rows = committed(store_path, 'full')
+    assert set(rows) == every_key('full', ga_config(small_run(n_generations=2)))
+    assert not [row for row in rows.values() if 'queue full' in str(row)]
+    assert driver.driver.dispatcher.counts[ResultStatus.BUSY] >= 1
 
 
 def test_a_malformed_result_is_logged_and_dropped_without_touching_the_store(idle_driver):

@@ -52,6 +52,14 @@ def test_an_attempt_seen_twice_is_logged_once():
     assert (learner.n_attempts, learner.n_sequences) == (1, 1)
 
 
+def test_an_attempt_a_full_cell_handed_back_unrun_is_not_learnt_and_its_real_result_is():
+    learner = make_learner()
+    busy = AttemptResult(Outcome.BUSY, detail='cell a queue full (1 attempts waiting)')
+    assert learner.add(key(1), genes(1), busy) is False
+    assert learner.add(key(1), genes(1), success(2.0)) is True
+    assert (learner.n_attempts, learner.n_sequences) == (1, 1)
+
+
 def test_repeats_of_one_sequence_count_as_attempts_not_sequences():
     learner = make_learner()
     log_sequences(learner, 2, repeats=3)

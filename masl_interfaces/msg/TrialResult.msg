@@ -6,6 +6,7 @@ uint8 FORCE_LIMIT = 2
 uint8 SEARCH_EXHAUSTED = 3
 uint8 INVALID_PARAMETERS = 4
 uint8 ERROR = 5
+uint8 BUSY = 6           # not run: the cell's queue was full; send it again later
 
 std_msgs/Header header
 string run_id

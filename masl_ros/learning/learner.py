@@ -12,7 +12,7 @@ from masl_ros.learning.dataset import group_repeats, TrainingSet
 from masl_ros.learning.network import check_genes, PerformanceModel
 from masl_ros.learning.quality import assess_quality, ModelQuality
 from masl_ros.search.scoring import clip_scores, Scoring
-from masl_ros.trial import AttemptResult
+from masl_ros.trial import AttemptResult, Outcome
 
 EVERY_N_SEQUENCES = 'every_n_sequences'
 EVERY_GENERATION = 'every_generation'
@@ -100,7 +100,14 @@ class Learner:
         return self._run_attempts[run_id]
 
     def add(self, key, genes, result: AttemptResult, generation: int = -1) -> bool:
-        """Log one attempt; False for one already logged; ValueError for unusable genes."""
+        """
+        Log one attempt; False for one already logged or not run; ValueError for bad genes.
+
+        A ``BUSY`` result (the cell's queue was full) was not run: nothing to learn, and the
+        attempt's real result, when it comes, is logged.
+        """
+        if result.outcome is Outcome.BUSY:
+            return False
         if np.ndim(genes) != 1:
             raise ValueError(f'genes must be one gene sequence (1-D), got shape {np.shape(genes)}')
         row = check_genes(genes, self.lo, self.hi)[0]

@@ -84,7 +84,7 @@ class Controller(Node):
             f'cell {self.cell_id!r} ready for task {self.config["task"]!r}')
 
     def _queue_full(self) -> AttemptResult:
-        return AttemptResult(Outcome.ERROR, detail=f'cell {self.cell_id} queue full '
+        return AttemptResult(Outcome.BUSY, detail=f'cell {self.cell_id} queue full '
                              f'({self.config["max_queued_attempts"]} attempts waiting)')
 
     def _on_sequence(self, msg: GeneSequence) -> None:

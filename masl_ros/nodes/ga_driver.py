@@ -78,7 +78,8 @@ PARAMETERS = (
               'a result, wall s.', 0.1, 86400.0),
     ParamSpec('attempts_per_cell', 2, 'Attempts a cell holds at once: the one it runs and the '
               'ones sent ahead to wait behind it, so it starts the next without a round trip '
-              "to this driver (1: one at a time). At most the cell's max_queued_attempts.",
+              'to this driver (1: one at a time). One a cell has no room for (its '
+              'max_queued_attempts) is handed back unrun and sent again.',
               minimum=1, maximum=100),
     ParamSpec('dispatch_period_s', 0.1, 'How often the driver looks for cells that joined or '
               'left and for attempts without a result in time, s. A result, and a cell '
@@ -290,7 +291,8 @@ class GaDriver(Node):
         key = AttemptKey(msg.run_id, msg.trial_id, msg.repeat_index)
         try:
             handled = self.driver.on_result(key, msg.cell_id, attempt_of(msg), genes=msg.genes,
-                                            seed=msg.seed, task=msg.task)
+                                            seed=msg.seed, task=msg.task,
+                                            now_s=time.monotonic())
         except ValueError as error:
             self.get_logger().warning(f'dropped malformed result {tuple(key)}: {error}')
             return
@@ -301,7 +303,12 @@ class GaDriver(Node):
                 f'({self.driver.dispatcher.counts[ResultStatus.REFUSED]} refused so far): '
                 f'{handled.refused}', throttle_duration_sec=REPEAT_LOG_PERIOD_S)
             return
-        if not handled.status.counts:
+        if handled.status is ResultStatus.BUSY:
+            self.get_logger().warning(
+                f'{tuple(key)} handed back unrun: {handled.refused}; cell {msg.cell_id!r} is '
+                'sent no more than it holds from now on (attempts_per_cell is above its '
+                'room)', throttle_duration_sec=REPEAT_LOG_PERIOD_S)
+        elif not handled.status.counts:
             self.get_logger().info(f'dropped {handled.status.value} result {tuple(key)} '
                                    f'from {msg.cell_id!r}',
                                    throttle_duration_sec=REPEAT_LOG_PERIOD_S)

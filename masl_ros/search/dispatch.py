@@ -12,6 +12,10 @@ import enum
 
 from masl_ros.checks import check_count
 
+# A cell that hands an attempt back with nothing else of ours to run gets no new one for this
+# long, unless it reports a result first (its queue is full of other callers' attempts).
+BUSY_RETRY_S = 0.5
+
 
 class ResultStatus(enum.Enum):
     """What a received result turned out to be."""
@@ -21,6 +25,7 @@ class ResultStatus(enum.Enum):
     DUPLICATE = 'duplicate'   # the attempt already has a result: drop
     UNKNOWN = 'unknown'       # never submitted here: drop
     REFUSED = 'refused'       # open, but not from a cell it was sent to or not what was sent
+    BUSY = 'busy'             # handed back unrun (the cell's queue was full): sent again
 
     @property
     def counts(self) -> bool:
@@ -70,6 +75,10 @@ class Dispatcher:
     Provenance: a result for an open attempt counts only from a cell the attempt was sent
     to (any of its sends) and only if the caller's ``check`` passes; anything else is
     refused (``ResultStatus.REFUSED``) and changes nothing but the counts.
+
+    A cell whose queue is full hands an attempt back unrun (``hand_back``): the attempt is
+    queued again first, and the cell is sent no more than it still holds from then on (at
+    least one), so it is not refused again.
     """
 
     def __init__(self, cell_ids=(), timeout_s: float = 60.0, depth: int = 1):
@@ -88,6 +97,8 @@ class Dispatcher:
         self._resend_reason = {}  # key -> why it is queued again
         self._done = set()
         self._silent = set()      # cells whose last send timed out and that have not answered
+        self._room = {}           # cell id -> most it holds, for a cell that handed one back
+        self._full_until = {}     # cell id -> no sends before this time, s (``BUSY_RETRY_S``)
         self.counts = dict.fromkeys(ResultStatus, 0)
         for cell_id in cell_ids:
             self.add_cell(cell_id)
@@ -99,6 +110,8 @@ class Dispatcher:
     def remove_cell(self, cell_id: str) -> None:
         """Forget a cell; its attempts in flight, if any, are queued to be sent again."""
         self._silent.discard(cell_id)
+        self._room.pop(cell_id, None)
+        self._full_until.pop(cell_id, None)
         self._queue_held_again(cell_id, self._cells.pop(cell_id, []),
                                f'cell {cell_id} left the graph')
 
@@ -130,7 +143,7 @@ class Dispatcher:
         self._expire(now_s)
         sends = []
         while self._queue:
-            free = self._free_cells()
+            free = self._free_cells(now_s)
             sending_ahead = bool(free) and bool(self._cells[free[0]])   # no cell is idle
             if not free or (sending_ahead and len(self._queue) < len(self._cells)):
                 break
@@ -146,13 +159,15 @@ class Dispatcher:
                               self._resend_reason.pop(key, '')))
         return sends
 
-    def _free_cells(self) -> list:
+    def _free_cells(self, now_s) -> list:
         """
         Free cells to send to, least loaded first.
 
         Silent ones (last send timed out) only if all are silent.
         """
-        free = sorted((c for c, held in self._cells.items() if len(held) < self.depth),
+        free = sorted((c for c, held in self._cells.items()
+                       if len(held) < self._room.get(c, self.depth)
+                       and now_s >= self._full_until.get(c, now_s)),
                       key=lambda c: len(self._cells[c]))
         answering = [c for c in free if c not in self._silent]
         if answering or len(self._silent & self._cells.keys()) < len(self._cells):
@@ -168,16 +183,11 @@ class Dispatcher:
         is asked once the cell is known to have been sent it; a problem refuses the result.
         """
         key = tuple(key)
-        if key in self._open:
-            sent_to = self._sent_to.get(key, set())
-            if cell_id not in sent_to:
-                return self._receipt(ResultStatus.REFUSED, None, (
-                    f'{key} was never sent to cell {cell_id!r} (sent to: '
-                    f'{", ".join(sorted(map(repr, sent_to))) or "no cell yet"})'))
-            problem = check(self._open[key]) if check is not None else ''
-            if problem:
-                return self._receipt(ResultStatus.REFUSED, None, problem)
+        refusal = self._refusal(key, cell_id, check)
+        if refusal:
+            return self._receipt(ResultStatus.REFUSED, None, refusal)
         self._silent.discard(cell_id)
+        self._full_until.pop(cell_id, None)
         held = self._cells.get(cell_id, [])
         held[:] = [send for send in held if send[0] != key]
         if key in self._done:
@@ -193,6 +203,42 @@ class Dispatcher:
                      self._resend_reason):
             name.pop(key, None)
         return self._receipt(status, attempt)
+
+    def hand_back(self, key, cell_id: str, now_s: float, reason: str, check=None) -> Receipt:
+        """
+        Take back an open attempt ``cell_id`` did not run (its queue was full, ``reason``).
+
+        The attempt is queued again first, with ``reason``; the cell keeps the attempts it
+        still holds and is sent no more than that from now on (at least one), and none
+        before ``now_s + BUSY_RETRY_S`` if it holds nothing. Refused as ``receive`` refuses.
+        """
+        key = tuple(key)
+        refusal = self._refusal(key, cell_id, check)
+        if refusal:
+            return self._receipt(ResultStatus.REFUSED, None, refusal)
+        if key in self._done:
+            return self._receipt(ResultStatus.DUPLICATE, None)
+        if key not in self._open:
+            return self._receipt(ResultStatus.UNKNOWN, None)
+        held = self._cells.get(cell_id, [])
+        mine = [send for send in held if send[0] == key]
+        if mine:   # not yet sent again elsewhere: the cell gives it up
+            held.remove(mine[0])
+            self._room[cell_id] = max(1, len(held))
+            if not held:
+                self._full_until[cell_id] = now_s + BUSY_RETRY_S
+            self._queue_held_again(cell_id, mine, reason)
+        return self._receipt(ResultStatus.BUSY, None, reason)
+
+    def _refusal(self, key, cell_id, check) -> str:
+        """Say why a result for ``key`` from ``cell_id`` must be refused ('' if not)."""
+        if key not in self._open:
+            return ''
+        sent_to = self._sent_to.get(key, set())
+        if cell_id not in sent_to:
+            return (f'{key} was never sent to cell {cell_id!r} (sent to: '
+                    f'{", ".join(sorted(map(repr, sent_to))) or "no cell yet"})')
+        return check(self._open[key]) if check is not None else ''
 
     def _receipt(self, status, attempt, reason=''):
         self.counts[status] += 1

@@ -20,6 +20,7 @@ from masl_ros.search.optimizers import new_optimizer
 from masl_ros.search.store import StoreError
 from masl_ros.search.verification import (candidate_set, is_verification_id, MODEL_BEST,
                                           parse_verification_id, PREVIOUS_ANSWER, Verification)
+from masl_ros.trial import Outcome
 
 
 def new_ga(config, run_id: str, strategy=None, planned=None) -> ClanGA:
@@ -172,9 +173,13 @@ class Driver:
         return sends
 
     def on_result(self, key, cell_id: str, result, genes=None, seed=None,
-                  task=None) -> Handled:
+                  task=None, now_s: float = None) -> Handled:
         """
         Handle one result for ``key = (run_id, trial_id, repeat)`` from ``cell_id``.
+
+        A ``BUSY`` result (the cell's queue was full) hands the attempt back unrun: it is
+        sent again (``Dispatcher.hand_back``; ``now_s``, monotonic s, defaults to now) and
+        nothing is stored or told; ``Handled.refused`` says why.
 
         Raises ValueError for a malformed result (a non-finite or negative number, of any
         outcome) before anything is touched: log it and drop it. A late, duplicate or
@@ -191,6 +196,11 @@ class Driver:
         echo = (genes, seed, task)
         check = None if all(part is None for part in echo) else (
             lambda attempt: echo_problem(attempt, self.task, *echo))
+        if result.outcome is Outcome.BUSY:
+            receipt = self.dispatcher.hand_back(
+                key, cell_id, time.monotonic() if now_s is None else now_s,
+                result.detail or f'cell {cell_id} was busy', check)
+            return Handled(receipt.status, refused=receipt.reason)
         receipt = self.dispatcher.receive(key, cell_id, check)
         if not receipt.status.counts:
             return Handled(receipt.status, refused=receipt.reason)
