@@ -57,21 +57,37 @@ def machine_facts() -> str:
 
 
 class Timing(NamedTuple):
-    """Wall seconds of a variant, CPU seconds of all its processes and of its driver side."""
+    """
+    Wall seconds of a variant, CPU seconds of all its processes and of its driver side.
+
+    ``robot_cpu_s``: of the cells' CPU, their robot threads' (each cell's busiest thread).
+    """
 
     wall_s: float
     cpu_s: float
     driver_cpu_s: float = 0.0
+    robot_cpu_s: float = 0.0
 
 
 FOREVER = Timing(np.inf, np.inf)
 
 
-def cpu_s(pid: int) -> float:
-    """Return the CPU seconds (user + system) process ``pid`` has used so far (/proc)."""
-    with open(f'/proc/{pid}/stat') as stream:
+def cpu_s(pid: int, thread: str = '') -> float:
+    """Return the CPU seconds (user + system) process ``pid`` (or its ``thread``) used (/proc)."""
+    path = f'/proc/{pid}/task/{thread}/stat' if thread else f'/proc/{pid}/stat'
+    with open(path) as stream:
         fields = stream.read().rsplit(')', 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def thread_cpu_s(pid: int) -> dict:
+    """Return each thread id of process ``pid`` with the CPU seconds it used so far."""
+    return {thread: cpu_s(pid, thread) for thread in os.listdir(f'/proc/{pid}/task')}
+
+
+def busiest_thread_s(before: dict, after: dict) -> float:
+    """Return the most CPU seconds one thread used between two ``thread_cpu_s`` readings."""
+    return max(seconds - before.get(thread, 0.0) for thread, seconds in after.items())
 
 
 def bench_direct(directory: str, label: str) -> tuple:
@@ -146,13 +162,16 @@ def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tup
         pids = [processes.processes[name].pid for name in names]
         start, driver_cpu_s = time.perf_counter(), time.process_time()
         cells_cpu_s = sum(map(cpu_s, pids))
+        threads_before = [thread_cpu_s(pid) for pid in pids]
         driver = graph.add(GaDriver, parameters={
             'run_id': run_id, 'store_path': os.path.join(directory, f'{run_id}.db'),
             'cells': names, 'verify_repeats': 0, **SIZES})
         wait_until(lambda: driver.ga.done, 600.0, f'the {n_cells}-cell run')
         wall_s, driver_cpu_s = time.perf_counter() - start, time.process_time() - driver_cpu_s
+        robot_cpu_s = sum(busiest_thread_s(before, thread_cpu_s(pid))
+                          for pid, before in zip(pids, threads_before))
         timing = Timing(wall_s, sum(map(cpu_s, pids)) - cells_cpu_s + driver_cpu_s,
-                        driver_cpu_s)
+                        driver_cpu_s, robot_cpu_s)
         used = driver.driver.dispatcher.cells
         assert len(used) == n_cells, f'driver used cells {used}'
     return timing, float(np.mean(cell_wall_s))
@@ -219,7 +238,7 @@ def main():
           f'{direct.wall_s / graph[1].wall_s:.2f}')
     print(f'{"cells":>5} {"limit att/s":>11} {"graph att/s":>11} {"graph/limit":>11} '
           f'{"limit xN":>8} {"graph xN":>8} {"limit CPU ms/att":>16} {"graph CPU ms/att":>16} '
-          f'{"of it driver":>12} {"cell s/att":>10}')
+          f'{"of it driver":>12} {"of it robots":>12} {"cell s/att":>10}')
     rows = []
     for n_cells in sorted(limit):
         rows.append((n_cells, n / limit[n_cells].wall_s, n / graph[n_cells].wall_s))
@@ -228,10 +247,13 @@ def main():
               f'{limit[1].wall_s / limit[n_cells].wall_s:>8.2f} '
               f'{graph[1].wall_s / graph[n_cells].wall_s:>8.2f} '
               f'{1e3 * limit[n_cells].cpu_s / n:>16.1f} {1e3 * graph[n_cells].cpu_s / n:>16.1f} '
-              f'{1e3 * graph[n_cells].driver_cpu_s / n:>12.1f} {cell_s[n_cells]:>10.3f}')
+              f'{1e3 * graph[n_cells].driver_cpu_s / n:>12.1f} '
+              f'{1e3 * graph[n_cells].robot_cpu_s / n:>12.1f} {cell_s[n_cells]:>10.3f}')
     print('limit = the same attempts dealt to N bare Cell processes (no ROS, no store); '
           "graph wall from the driver's construction; xN = rate over the 1-process rate; "
-          'CPU = all processes of the variant (graph: cells + this one, the driver side); '
+          'CPU = all processes of the variant (graph: cells + this one, the driver side; '
+          "robots: the cells' robot threads, the rest of the cells is their executors and "
+          'DDS); '
           'cell s/att = mean TrialResult.wall_time_s inside a cell')
     if options.plot:
         save_scaling_plot(rows, options.plot, f'valve body GA, {n} attempts, best of '
