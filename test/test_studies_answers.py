@@ -148,10 +148,32 @@ def test_the_comparison_sets_every_arm_against_the_reference_arm(study, tmp_path
         runs['paper']['answer']['expected_time_s'] - reference)
 
 
+def summary_of(*runs):
+    """Return a report summary of ``(arm, seed, answer genes, held-out answer time s)``."""
+    return {'runs': [{'arm': arm, 'seed': seed, 'answer_genes': genes,
+                      'answer': {'expected_time_s': time_s},
+                      'grandparent': {'expected_time_s': 2.0}}
+                     for arm, seed, genes, time_s in runs]}
+
+
+def test_drift_sets_the_same_runs_of_two_reports_side_by_side_per_arm_and_over_all():
+    before = summary_of(('paper', 1, [1.0], 1.0), ('paper', 2, [2.0], 1.2),
+                        ('tpe', 1, [3.0], 1.5), ('tpe', 9, [4.0], 9.9))   # seed 9: before only
+    after = summary_of(('paper', 1, [1.0], 1.0), ('paper', 2, [2.5], 1.6),
+                       ('tpe', 1, [3.0], 1.3))
+    rows = answers_report.drift(before, after, ['paper', 'tpe'])
+    assert [(r['arm'], r['runs'], r['same_answer_genes']) for r in rows] == [
+        ('paper', 2, 1), ('tpe', 1, 1), ('all', 3, 2)]
+    assert rows[0]['before_s'] == pytest.approx(1.1) and rows[0]['after_s'] == pytest.approx(1.3)
+    assert rows[2]['change_s'] == pytest.approx((0.0 + 0.4 - 0.2) / 3)
+    assert rows[2]['mean_abs_change_s'] == pytest.approx(0.6 / 3)
+
+
 @pytest.mark.parametrize('arguments, message', [
     (['report'], 'report needs --study'),
     (['run', '--arms', 'paper'], 'run needs --study'),
     (['compare'], 'compare needs --task'),
+    (['drift', '--study', 'valve_body'], 'drift takes one --study and --before'),
     (['report', '--study', 'sun_gear', 'puzzle_full'], 'report takes one --study'),
     (['run', '--study', 'no_such_study'], "invalid choice: 'no_such_study'"),
     (['run', '--study', 'sun_gear', '--arms', 'no_such_arm'], "invalid choice: 'no_such_arm'"),
@@ -163,3 +185,9 @@ def test_the_command_line_refuses_what_it_cannot_run(arguments, message, tmp_pat
     assert stopped.value.code == 2
     error = capsys.readouterr().err
     assert error.startswith('usage: study answers') and message in error
+
+
+def test_every_command_but_drift_needs_a_work_folder(capsys):
+    with pytest.raises(SystemExit) as stopped:
+        answers.main(['report', '--study', 'valve_body'], prog='study answers')
+    assert stopped.value.code == 2 and 'report needs --work' in capsys.readouterr().err

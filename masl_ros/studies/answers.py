@@ -4,7 +4,8 @@ The answers study (issue 8): the answer a run delivers, measured on held-out off
 ``run`` runs (or resumes) each study, arm and seed in process (``answers_runs``); ``report``
 measures the answer at each verification point and the GA's own best on the held-out bank
 (failure = t_max) with the paired difference to the grandparent (``answers_report``);
-``compare`` tabulates every arm at every budget of a task (issue 11).
+``compare`` tabulates every arm at every budget of a task (issue 11); ``drift`` sets a
+report beside an earlier one of the same runs (``--before``, e.g. another physics).
 
     .venv/bin/python -m masl_ros.studies answers run --study valve_body --arms paper robust \
         --seeds 1 2 3 4 5 --work /tmp/answers --jobs 2
@@ -16,15 +17,16 @@ import argparse
 import multiprocessing
 import os
 
-from masl_ros.studies.answers_report import (compare, COMPARE_ARMS, COMPARISONS, generation_table,
-                                             report)
+from masl_ros.studies.answers_report import (compare, COMPARE_ARMS, COMPARISONS, drift,
+                                             generation_table, print_drift, report)
 from masl_ros.studies.answers_runs import ARMS, run_one, STUDIES
+from masl_ros.studies.files import load_json
 
 
 def main(argv=None, prog=None) -> int:
     """Run or report the study."""
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.split('\n\n')[0])
-    parser.add_argument('command', choices=('run', 'report', 'compare'))
+    parser.add_argument('command', choices=('run', 'report', 'compare', 'drift'))
     parser.add_argument('--study', nargs='+', choices=sorted(STUDIES),
                         help='run: one or more, their jobs queued in this order; report: one')
     parser.add_argument('--task', choices=sorted(COMPARISONS),
@@ -32,12 +34,16 @@ def main(argv=None, prog=None) -> int:
     parser.add_argument('--arms', nargs='+', choices=sorted(ARMS),
                         help="default: paper robust (compare: issue 11's six arms)")
     parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3, 4, 5])
-    parser.add_argument('--work', required=True, help="folder of the runs' stores and JSON")
+    parser.add_argument('--work', help="folder of the runs' stores and JSON (not for drift)")
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--held-out', type=int, default=100)
     parser.add_argument('--out', default='docs/study_answers')
+    parser.add_argument('--before', help="drift: the earlier report's folder (--out: the later)")
     args = parser.parse_args(argv)
-    os.makedirs(args.work, exist_ok=True)
+    if args.command != 'drift':
+        if args.work is None:
+            parser.error(f'{args.command} needs --work')
+        os.makedirs(args.work, exist_ok=True)
     if args.arms is None:
         args.arms = list(COMPARE_ARMS) if args.command == 'compare' else ['paper', 'robust']
     if args.command == 'compare':
@@ -48,6 +54,13 @@ def main(argv=None, prog=None) -> int:
         return 0
     if not args.study:
         parser.error(f'{args.command} needs --study')
+    if args.command == 'drift':
+        if len(args.study) != 1 or args.before is None:
+            parser.error('drift takes one --study and --before')
+        before, after = (load_json(os.path.join(folder, f'{args.study[0]}_summary.json'))
+                         for folder in (args.before, args.out))
+        print_drift(drift(before, after, args.arms), before, after)
+        return 0
     if args.command == 'run':
         jobs = [(study, arm, seed, args.work) for study in args.study
                 for seed in args.seeds for arm in args.arms]

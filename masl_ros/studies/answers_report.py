@@ -188,6 +188,49 @@ def compare(work, task, out, n_seeds, arms, n_jobs=2):
     return rows
 
 
+def drift(before, after, arms):
+    """
+    Set the same runs of two reports side by side (``*_summary.json``, e.g. two physics).
+
+    Per arm and over all runs found in both (by arm and seed): how many hand back the same
+    answer genes, the held-out answer before and after (mean +- SE over seeds) and the
+    change per run. Return the rows, the last one over all runs (arm ``'all'``).
+    """
+    pairs = {}
+    old = {(r['arm'], r['seed']): r for r in before['runs']}
+    for r in after['runs']:
+        if (r['arm'], r['seed']) in old and r['arm'] in arms:
+            pairs.setdefault(r['arm'], []).append((old[r['arm'], r['seed']], r))
+    rows = []
+    for arm, runs in [(arm, pairs[arm]) for arm in arms if arm in pairs] + [
+            ('all', [pair for arm in arms for pair in pairs.get(arm, [])])]:
+        times = np.array([[b['answer']['expected_time_s'], a['answer']['expected_time_s']]
+                          for b, a in runs])
+        change = times[:, 1] - times[:, 0]
+        rows.append({'arm': arm, 'runs': len(runs),
+                     'same_answer_genes': sum(np.array_equal(b['answer_genes'],
+                                                             a['answer_genes'])
+                                              for b, a in runs),
+                     'before_s': float(times[:, 0].mean()), 'before_se_s': _se(times[:, 0]),
+                     'after_s': float(times[:, 1].mean()), 'after_se_s': _se(times[:, 1]),
+                     'change_s': float(change.mean()), 'change_se_s': _se(change),
+                     'mean_abs_change_s': float(np.abs(change).mean())})
+    return rows
+
+
+def print_drift(rows, before, after):
+    """Print the drift table (markdown), grandparents first."""
+    print(f"grandparent held out: before {before['runs'][0]['grandparent']['expected_time_s']:.3f}"
+          f" s, after {after['runs'][0]['grandparent']['expected_time_s']:.3f} s")
+    print('| arm | runs | same answer genes | after (s) | before (s) | after minus before (s) | '
+          'mean abs change (s) |')
+    print('|---|---:|---:|---:|---:|---:|---:|')
+    for r in rows:
+        print(f"| {r['arm']} | {r['runs']} | {r['same_answer_genes']} | {r['after_s']:.2f} +- "
+              f"{r['after_se_s']:.2f} | {r['before_s']:.2f} +- {r['before_se_s']:.2f} | "
+              f"{r['change_s']:+.2f} +- {r['change_se_s']:.2f} | {r['mean_abs_change_s']:.2f} |")
+
+
 def print_comparison(rows):
     """Print the comparison table (markdown): one row per budget and arm."""
     print(f'| budget | arm | seeds | attempts | answer held out (s) | success | force (N) | '
