@@ -20,6 +20,7 @@ throughout, a machine under load.
 """
 
 import argparse
+import contextlib
 import multiprocessing
 import os
 import platform
@@ -82,7 +83,11 @@ def cpu_s(pid: int, thread: str = '') -> float:
 
 def thread_cpu_s(pid: int) -> dict:
     """Return each thread id of process ``pid`` with the CPU seconds it used so far."""
-    return {thread: cpu_s(pid, thread) for thread in os.listdir(f'/proc/{pid}/task')}
+    seconds = {}
+    for thread in os.listdir(f'/proc/{pid}/task'):
+        with contextlib.suppress(FileNotFoundError):   # a thread that ended meanwhile
+            seconds[thread] = cpu_s(pid, thread)
+    return seconds
 
 
 def busiest_thread_s(before: dict, after: dict) -> float:

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import pytest
 
-from masl_ros.search.dispatch import BUSY_RETRY_S, Dispatcher, ResultStatus
+from masl_ros.search.dispatch import BUSY_RETRY_S, Dispatcher, ResultStatus, ROOM_RETRY_S
 
 
 @dataclass(frozen=True)
@@ -311,3 +311,27 @@ def test_a_hand_back_from_a_cell_the_attempt_was_never_sent_to_is_refused():
     receipt = dispatcher.hand_back(('run', 'g0-c0-m0', 0), 'b', 0.1, 'full')
     assert receipt.status is ResultStatus.REFUSED and 'never sent to cell' in receipt.reason
     assert dispatcher.assign(0.2) == [] and dispatcher.cells == {'a': True, 'b': False}
+
+
+def test_a_cell_that_had_no_room_is_sent_the_full_depth_again_after_room_retry_s():
+    dispatcher = Dispatcher(['a'], timeout_s=100.0, depth=3)
+    dispatcher.submit(jobs(4))
+    dispatcher.assign(0.0)   # a: m0, m1, m2
+    dispatcher.hand_back(('run', 'g0-c0-m2', 0), 'a', 0.0, 'cell a queue full')
+    dispatcher.receive(('run', 'g0-c0-m0', 0), 'a')
+    assert sent(dispatcher.assign(1.0)) == [('a', 'g0-c0-m2')]   # back to the 2 it had room for
+    assert dispatcher.assign(ROOM_RETRY_S - 0.1) == []
+    assert sent(dispatcher.assign(ROOM_RETRY_S)) == [('a', 'g0-c0-m3')]
+
+
+def test_a_hand_back_of_an_attempt_already_answered_elsewhere_frees_the_cell():
+    dispatcher = Dispatcher(['a', 'b'], timeout_s=1.0, depth=2)
+    dispatcher.submit(jobs(1))
+    dispatcher.assign(0.0)                     # a: m0
+    [resend] = dispatcher.assign(1.0)          # no result from a in 1 s: b: m0
+    assert dispatcher.receive(('run', 'g0-c0-m0', 0), 'a').status is ResultStatus.LATE
+    receipt = dispatcher.hand_back(('run', 'g0-c0-m0', 0), 'b', 1.1, 'cell b queue full')
+    assert receipt.status is ResultStatus.DUPLICATE
+    assert dispatcher.cells == {'a': False, 'b': False}   # b holds no ghost to time out on
+    dispatcher.submit([Job('g0-c0-m1'), Job('g0-c0-m2')])
+    assert sorted(cell for cell, _ in sent(dispatcher.assign(5.0))) == ['a', 'b']

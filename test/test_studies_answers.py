@@ -167,6 +167,9 @@ def test_drift_sets_the_same_runs_of_two_reports_side_by_side_per_arm_and_over_a
     assert rows[0]['before_s'] == pytest.approx(1.1) and rows[0]['after_s'] == pytest.approx(1.3)
     assert rows[2]['change_s'] == pytest.approx((0.0 + 0.4 - 0.2) / 3)
     assert rows[2]['mean_abs_change_s'] == pytest.approx(0.6 / 3)
+    assert answers_report.drift(before, after, None) == rows   # default: the arms of after
+    with pytest.raises(ValueError, match='no run of the arms robust is in both reports'):
+        answers_report.drift(before, after, ['robust'])
 
 
 @pytest.mark.parametrize('arguments, message', [

@@ -15,6 +15,9 @@ from masl_ros.checks import check_count
 # A cell that hands an attempt back with nothing else of ours to run gets no new one for this
 # long, unless it reports a result first (its queue is full of other callers' attempts).
 BUSY_RETRY_S = 0.5
+# A cell that hands one back while it holds others is sent no more than those for this long;
+# then it is sent up to the full depth again (one more hand-back if it still has no room).
+ROOM_RETRY_S = 10.0
 
 
 class ResultStatus(enum.Enum):
@@ -77,8 +80,8 @@ class Dispatcher:
     refused (``ResultStatus.REFUSED``) and changes nothing but the counts.
 
     A cell whose queue is full hands an attempt back unrun (``hand_back``): the attempt is
-    queued again first, and the cell is sent no more than it still holds from then on (at
-    least one), so it is not refused again.
+    queued again first, and the cell is sent no more than it still holds for
+    ``ROOM_RETRY_S`` (nothing for ``BUSY_RETRY_S`` if it holds nothing of ours).
     """
 
     def __init__(self, cell_ids=(), timeout_s: float = 60.0, depth: int = 1):
@@ -97,7 +100,7 @@ class Dispatcher:
         self._resend_reason = {}  # key -> why it is queued again
         self._done = set()
         self._silent = set()      # cells whose last send timed out and that have not answered
-        self._room = {}           # cell id -> most it holds, for a cell that handed one back
+        self._room = {}           # cell id -> (most it is sent, until s): it handed one back
         self._full_until = {}     # cell id -> no sends before this time, s (``BUSY_RETRY_S``)
         self.counts = dict.fromkeys(ResultStatus, 0)
         for cell_id in cell_ids:
@@ -166,13 +169,18 @@ class Dispatcher:
         Silent ones (last send timed out) only if all are silent.
         """
         free = sorted((c for c, held in self._cells.items()
-                       if len(held) < self._room.get(c, self.depth)
+                       if len(held) < self._depth_of(c, now_s)
                        and now_s >= self._full_until.get(c, now_s)),
                       key=lambda c: len(self._cells[c]))
         answering = [c for c in free if c not in self._silent]
         if answering or len(self._silent & self._cells.keys()) < len(self._cells):
             return answering
         return free
+
+    def _depth_of(self, cell_id, now_s) -> int:
+        """Return how many attempts ``cell_id`` may hold now: ``depth``, unless it had no room."""
+        room, until_s = self._room.get(cell_id, (self.depth, now_s))
+        return room if now_s < until_s else self.depth
 
     def receive(self, key, cell_id: str, check=None) -> Receipt:
         """
@@ -209,24 +217,27 @@ class Dispatcher:
         Take back an open attempt ``cell_id`` did not run (its queue was full, ``reason``).
 
         The attempt is queued again first, with ``reason``; the cell keeps the attempts it
-        still holds and is sent no more than that from now on (at least one), and none
-        before ``now_s + BUSY_RETRY_S`` if it holds nothing. Refused as ``receive`` refuses.
+        still holds and is sent no more than those for ``ROOM_RETRY_S``, or nothing for
+        ``BUSY_RETRY_S`` if it holds none. Refused as ``receive`` refuses.
         """
         key = tuple(key)
         refusal = self._refusal(key, cell_id, check)
         if refusal:
             return self._receipt(ResultStatus.REFUSED, None, refusal)
+        held = self._cells.get(cell_id, [])
+        mine = [send for send in held if send[0] == key]
+        if mine:   # the cell does not hold what it did not take, whatever became of the attempt
+            held.remove(mine[0])
+            self._silent.discard(cell_id)   # it answers
+            if held:
+                self._room[cell_id] = (len(held), now_s + ROOM_RETRY_S)
+            else:
+                self._full_until[cell_id] = now_s + BUSY_RETRY_S
         if key in self._done:
             return self._receipt(ResultStatus.DUPLICATE, None)
         if key not in self._open:
             return self._receipt(ResultStatus.UNKNOWN, None)
-        held = self._cells.get(cell_id, [])
-        mine = [send for send in held if send[0] == key]
-        if mine:   # not yet sent again elsewhere: the cell gives it up
-            held.remove(mine[0])
-            self._room[cell_id] = max(1, len(held))
-            if not held:
-                self._full_until[cell_id] = now_s + BUSY_RETRY_S
+        if mine:   # not yet sent again elsewhere: queued again first
             self._queue_held_again(cell_id, mine, reason)
         return self._receipt(ResultStatus.BUSY, None, reason)
 

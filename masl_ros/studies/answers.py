@@ -32,7 +32,8 @@ def main(argv=None, prog=None) -> int:
     parser.add_argument('--task', choices=sorted(COMPARISONS),
                         help="compare: the task whose budgets' studies are compared")
     parser.add_argument('--arms', nargs='+', choices=sorted(ARMS),
-                        help="default: paper robust (compare: issue 11's six arms)")
+                        help="default: paper robust (compare: issue 11's six arms; drift: "
+                        'every arm in both reports)')
     parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3, 4, 5])
     parser.add_argument('--work', help="folder of the runs' stores and JSON (not for drift)")
     parser.add_argument('--jobs', type=int, default=2)
@@ -44,7 +45,7 @@ def main(argv=None, prog=None) -> int:
         if args.work is None:
             parser.error(f'{args.command} needs --work')
         os.makedirs(args.work, exist_ok=True)
-    if args.arms is None:
+    if args.arms is None and args.command != 'drift':   # drift: every arm in both reports
         args.arms = list(COMPARE_ARMS) if args.command == 'compare' else ['paper', 'robust']
     if args.command == 'compare':
         if args.task is None:
@@ -59,7 +60,10 @@ def main(argv=None, prog=None) -> int:
             parser.error('drift takes one --study and --before')
         before, after = (load_json(os.path.join(folder, f'{args.study[0]}_summary.json'))
                          for folder in (args.before, args.out))
-        print_drift(drift(before, after, args.arms), before, after)
+        try:
+            print_drift(drift(before, after, args.arms), before, after)
+        except ValueError as error:
+            parser.error(str(error))
         return 0
     if args.command == 'run':
         jobs = [(study, arm, seed, args.work) for study in args.study

@@ -192,15 +192,20 @@ def drift(before, after, arms):
     """
     Set the same runs of two reports side by side (``*_summary.json``, e.g. two physics).
 
-    Per arm and over all runs found in both (by arm and seed): how many hand back the same
-    answer genes, the held-out answer before and after (mean +- SE over seeds) and the
-    change per run. Return the rows, the last one over all runs (arm ``'all'``).
+    Per arm (``arms``; None: every arm of ``after``) and over all runs found in both (by arm
+    and seed): how many hand back the same answer genes, the held-out answer before and
+    after (mean +- SE over seeds) and the change per run. Return the rows, the last one
+    over all runs (arm ``'all'``); ValueError if no run is in both.
     """
     pairs = {}
     old = {(r['arm'], r['seed']): r for r in before['runs']}
+    if arms is None:
+        arms = list(dict.fromkeys(r['arm'] for r in after['runs']))
     for r in after['runs']:
         if (r['arm'], r['seed']) in old and r['arm'] in arms:
             pairs.setdefault(r['arm'], []).append((old[r['arm'], r['seed']], r))
+    if not pairs:
+        raise ValueError(f'no run of the arms {", ".join(arms)} is in both reports')
     rows = []
     for arm, runs in [(arm, pairs[arm]) for arm in arms if arm in pairs] + [
             ('all', [pair for arm in arms for pair in pairs.get(arm, [])])]:
