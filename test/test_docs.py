@@ -1,4 +1,5 @@
-"""The project's Markdown documents hold together: no section twice, no link into nothing."""
+"""The project's Markdown documents hold together: no section twice, no link into nothing,
+no table without its header."""
 
 import os
 import re
@@ -12,6 +13,7 @@ DOCUMENTS = sorted(
        if name.endswith('.md')])
 HEADING = re.compile(r'^(#{1,6}) (.+?)\s*$')
 LINK = re.compile(r'!?\[[^\]]*\]\(([^)\s]+)\)')
+DELIMITER_ROW = re.compile(r'^\|(\s*:?-+:?\s*\|)+\s*$')
 
 
 def _lines_outside_code(path: str) -> list:
@@ -56,3 +58,18 @@ def test_every_relative_link_and_anchor_points_at_something_that_exists(path):
                     anchor not in map(_anchor, _headings(linked)):
                 broken.append(target)
     assert not broken, f'{os.path.relpath(path, ROOT)} links to nothing: {broken}'
+
+
+@pytest.mark.parametrize('path', DOCUMENTS, ids=lambda path: os.path.relpath(path, ROOT))
+def test_every_table_is_one_header_row_its_delimiter_row_and_body_rows(path):
+    broken, table = [], []
+    for line in _lines_outside_code(path) + ['']:
+        if line.startswith('|'):
+            table.append(line)
+            continue
+        if table and (len(table) < 2 or not DELIMITER_ROW.match(table[1])
+                      or any(DELIMITER_ROW.match(row) for row in table[2:])
+                      or DELIMITER_ROW.match(table[0])):
+            broken.append(table[0][:80])
+        table = []
+    assert not broken, f'{os.path.relpath(path, ROOT)} has tables without a header: {broken}'
