@@ -1,5 +1,4 @@
-"""The project's Markdown documents hold together: no section twice, no link into nothing,
-no table without its header."""
+"""The Markdown documents hold together: no section twice, no dead link, no headless table."""
 
 import os
 import re
