@@ -27,14 +27,16 @@ import numpy as np
 import pybullet
 
 from masl_ros.sim.cell import Cell, CellSettings
-from masl_ros.tasks.presets import valve_body_reference_genes
 
 TASK_OPTIONS = {'offset_range_m': 0.003}
-# task -> (module, reference genes function, options), imported when measured (--against runs
-# revisions that predate a task); the sweep runs the valve body, the sun gear its default
-TASKS = {'valve_body': ('masl_ros.genes', 'valve_body_reference_genes', TASK_OPTIONS),
-         'pentagon_puzzle': ('masl_ros.tasks.pentagon_puzzle', 'pentagon_reference_genes', {}),
-         'sun_gear': ('masl_ros.tasks.sun_gear', 'sun_gear_reference_genes', {})}
+# task -> (reference genes function, options); the function is looked up when measured, in
+# the first of REFERENCE_MODULES that has it (--against runs revisions of other layouts,
+# or that predate a task); the sweep runs the valve body, the sun gear its default.
+TASKS = {'valve_body': ('valve_body_reference_genes', TASK_OPTIONS),
+         'pentagon_puzzle': ('pentagon_reference_genes', {}),
+         'sun_gear': ('sun_gear_reference_genes', {})}
+REFERENCE_MODULES = ('masl_ros.tasks.presets',   # since the re-layout (issue 10)
+                     'masl_ros.genes', 'masl_ros.tasks.pentagon_puzzle', 'masl_ros.tasks.sun_gear')
 BEFORE_AFTER = ('valve_body', 'pentagon_puzzle')   # the tasks --against compares
 TREE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Where an attempt's wall time goes: (label, function name in the profile, time measure).
@@ -64,7 +66,7 @@ def print_machine_and_settings(attempts):
     print(f'machine: {cpu_model()}, nproc {os.cpu_count()}, load average {load}')
     print(f'python {platform.python_version()}, numpy {np.__version__}, pybullet API '
           f'{pybullet.getAPIVersion()}')
-    genes = valve_body_reference_genes()
+    genes = reference_genes(TASKS['valve_body'][0])
     print(f'task valve_body {TASK_OPTIONS}, reference genes (stage 1) '
           f'[{", ".join(f"{value:g}" for value in genes[:9])}], seeds 0..{attempts - 1}')
     print(f'default {CellSettings()}')
@@ -73,10 +75,9 @@ def print_machine_and_settings(attempts):
 
 def measure(settings, attempts, task='valve_body'):
     """Return (wall s per attempt, real-time factor, physics steps/s, success rate, CPU s)."""
-    module, function, options = TASKS[task]
-    reference_genes = getattr(importlib.import_module(module), function)
+    function, options = TASKS[task]
     cell = Cell(task=task, settings=settings, **options)
-    genes = reference_genes()
+    genes = reference_genes(function)
     start, start_cpu = time.perf_counter(), time.process_time()
     results = [cell.run_attempt(genes, seed) for seed in range(attempts)]
     wall_s, cpu_s = time.perf_counter() - start, time.process_time() - start_cpu
@@ -85,6 +86,18 @@ def measure(settings, attempts, task='valve_body'):
     steps = simulated_s / settings.time_step_s
     successes = sum(result.succeeded for result in results) / attempts
     return wall_s / attempts, simulated_s / wall_s, steps / wall_s, successes, cpu_s / attempts
+
+
+def reference_genes(function: str):
+    """Return the genes ``function()`` gives, from the first module of the tree that has it."""
+    for module in REFERENCE_MODULES:
+        try:
+            found = getattr(importlib.import_module(module), function, None)
+        except ModuleNotFoundError:
+            continue
+        if found is not None:
+            return found()
+    raise LookupError(f'no module of {REFERENCE_MODULES} has {function}()')
 
 
 def revision_tree(revision, folder):
@@ -128,10 +141,10 @@ def compare(revisions, attempts, rounds):
     print()
 
 
-def profile_shares(attempts):
-    """Return [(label, share of wall time)] of a default run, from cProfile."""
+def profile_shares(attempts, task='valve_body'):
+    """Return [(label, share of wall time)] of a default run of ``task``, from cProfile."""
     profiler = cProfile.Profile()
-    profiler.runcall(measure, CellSettings(), attempts)
+    profiler.runcall(measure, CellSettings(), attempts, task)
     stats = pstats.Stats(profiler).stats
     total_s = max(entry[3] for entry in stats.values())   # measure()'s cumulative time
     shares = []
@@ -198,10 +211,15 @@ def main():
     print(f'{"sun_gear, default (2 stages, reference genes)":58s} {wall_s * 1e3:9.1f} ms '
           f'{rtf:6.1f} {steps_s:8.0f} {success:7.0%}')
     print()
-    print(f'where a default attempt spends its wall time (cProfile, {args.attempts} attempts; '
-          'profiling slows it):')
-    for label, share in profile_shares(args.attempts):
-        print(f'  {label:30s} {share:6.1%}')
+    for task in ('valve_body', 'sun_gear'):
+        print(f'where a default {task} attempt spends its wall time (cProfile, '
+              f'{args.attempts} attempts; profiling slows the Python, not the physics):')
+        shares = profile_shares(args.attempts, task)
+        for label, share in shares:
+            print(f'  {label:30s} {share:6.1%}')
+        rtf = best[VARIANTS[0][0] if task == 'valve_body' else task][1]
+        print(f'  with no Python at all, at most {rtf / shares[0][1]:.1f}x real time '
+              f'({rtf:.1f}x now / physics share)')
 
 
 if __name__ == '__main__':
