@@ -142,7 +142,7 @@ class GaDriver(Node):
         self._summaries = self.create_publisher(GenerationSummary, GENERATION_SUMMARY, LATCHED)
         self._best = self.create_publisher(Float64MultiArray, BEST_GENES, LATCHED)
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, RESULTS_QOS)
-        self.create_timer(p['dispatch_period_s'], self._dispatch)
+        self.create_timer(p['dispatch_period_s'], lambda: self._dispatch(look_for_cells=True))
         self.create_timer(10.0, self._log_progress)
         # Its own thread: a beat must not wait behind a dispatch that waits on the model.
         self._stop_beating = threading.Event()
@@ -257,7 +257,7 @@ class GaDriver(Node):
                 # A cell that starts listening is given work at once, not at the next period.
                 self._cell_topics[cell_id] = self.create_publisher(
                     GeneSequence, topic, TRIAL_QOS, event_callbacks=PublisherEventCallbacks(
-                        matched=lambda _: self._dispatch()))
+                        matched=lambda _: self._dispatch(look_for_cells=True)))
         known = self.driver.dispatcher.cells
         for cell_id, topic in self._cell_topics.items():
             listening = topic.get_subscription_count() > 0
@@ -269,14 +269,16 @@ class GaDriver(Node):
                 self.driver.dispatcher.remove_cell(cell_id)
                 self.get_logger().warning(f'cell {cell_id!r} left the graph')
 
-    def _dispatch(self) -> None:
+    def _dispatch(self, look_for_cells: bool = False) -> None:
+        """Send what is due; first look for cells that joined or left (timer, topic matched)."""
         if self._lease_lost:
             return
         if self.driver.held:
             self._handle(self.driver.commit_pending())
         if self.driver.done:
             return
-        self._discover_cells()
+        if look_for_cells:
+            self._discover_cells()
         for send in self.driver.poll(time.monotonic()):
             if send.n_sends > 1:
                 self.get_logger().warning(f'{tuple(send.attempt.key)}: {send.reason}; sending '
