@@ -32,10 +32,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from masl_interfaces.msg import GeneSequence, TrialResult
+from masl_interfaces.msg import GeneSequence
 from masl_ros.nodes.ga_driver import GaDriver
 from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
-from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
+from masl_ros.nodes.topics import TRIAL_QOS
 from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.runner import run
 from masl_ros.search.store import TrialStore
@@ -143,13 +143,12 @@ def bench_limit(attempts: list, n_processes: int) -> Timing:
     return Timing(max(ends) - start, sum(cpus_s))
 
 
-def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tuple:
+def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> Timing:
     """
     Return the Timing of the run through ``n_cells`` controller processes.
 
     Timed from the driver's construction (cells already up) to the GA's last result, CPU
-    of the cells and of this process (the driver); also returns the mean time a cell spent
-    on one attempt (``TrialResult.wall_time_s``).
+    of the cells and of this process (the driver; nothing else here listens to results).
     """
     names = [f'cell_{i + 1}' for i in range(n_cells)]
     with ProcessGraph(domain_id, log_dir=directory) as processes, \
@@ -157,9 +156,6 @@ def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tup
         for name in names:
             processes.start(name, 'controller', namespace='/' + name)
         probe = graph.plain_node('probe')
-        cell_wall_s = []
-        probe.create_subscription(TrialResult, RESULTS_TOPIC,
-                                  lambda m: cell_wall_s.append(m.wall_time_s), TRIAL_QOS)
         for name in names:
             ready = probe.create_publisher(GeneSequence, f'/{name}/gene_sequence', TRIAL_QOS)
             wait_until(lambda: ready.get_subscription_count() > 0, 60.0, f'{name} up')
@@ -179,7 +175,7 @@ def bench_graph(directory: str, domain_id: int, n_cells: int, label: str) -> tup
                         driver_cpu_s, robot_cpu_s)
         used = driver.driver.dispatcher.cells
         assert len(used) == n_cells, f'driver used cells {used}'
-    return timing, float(np.mean(cell_wall_s))
+    return timing
 
 
 def save_scaling_plot(rows: list, path: str, title: str) -> None:
@@ -223,17 +219,16 @@ def main():
               f'{options.rounds} rounds')
         with tempfile.TemporaryDirectory() as directory, reserved_domain() as domain_id:
             direct, attempts = bench_direct(directory, 'r0')
-            limit, graph, cell_s = {}, {}, {}
+            limit, graph = {}, {}
             for round_index in range(options.rounds):
                 if round_index:
                     direct = min(direct, bench_direct(directory, f'r{round_index}')[0])
                 for n_cells in range(1, options.cells + 1):
                     limit[n_cells] = min(limit.get(n_cells, FOREVER),
                                          bench_limit(attempts, n_cells))
-                    timing, cell_wall_s = bench_graph(directory, domain_id, n_cells,
-                                                      f'r{round_index}')
-                    if timing < graph.get(n_cells, FOREVER):
-                        graph[n_cells], cell_s[n_cells] = timing, cell_wall_s
+                    graph[n_cells] = min(graph.get(n_cells, FOREVER),
+                                         bench_graph(directory, domain_id, n_cells,
+                                                     f'r{round_index}'))
     finally:
         for hog in hogs:
             hog.kill()
@@ -243,7 +238,7 @@ def main():
           f'{direct.wall_s / graph[1].wall_s:.2f}')
     print(f'{"cells":>5} {"limit att/s":>11} {"graph att/s":>11} {"graph/limit":>11} '
           f'{"limit xN":>8} {"graph xN":>8} {"limit CPU ms/att":>16} {"graph CPU ms/att":>16} '
-          f'{"of it driver":>12} {"of it robots":>12} {"cell s/att":>10}')
+          f'{"of it driver":>12} {"of it robots":>12}')
     rows = []
     for n_cells in sorted(limit):
         rows.append((n_cells, n / limit[n_cells].wall_s, n / graph[n_cells].wall_s))
@@ -253,13 +248,12 @@ def main():
               f'{graph[1].wall_s / graph[n_cells].wall_s:>8.2f} '
               f'{1e3 * limit[n_cells].cpu_s / n:>16.1f} {1e3 * graph[n_cells].cpu_s / n:>16.1f} '
               f'{1e3 * graph[n_cells].driver_cpu_s / n:>12.1f} '
-              f'{1e3 * graph[n_cells].robot_cpu_s / n:>12.1f} {cell_s[n_cells]:>10.3f}')
+              f'{1e3 * graph[n_cells].robot_cpu_s / n:>12.1f}')
     print('limit = the same attempts dealt to N bare Cell processes (no ROS, no store); '
           "graph wall from the driver's construction; xN = rate over the 1-process rate; "
           'CPU = all processes of the variant (graph: cells + this one, the driver side; '
           "robots: the cells' robot threads, the rest of the cells is their executors and "
-          'DDS); '
-          'cell s/att = mean TrialResult.wall_time_s inside a cell')
+          'DDS)')
     if options.plot:
         save_scaling_plot(rows, options.plot, f'valve body GA, {n} attempts, best of '
                           f'{options.rounds} rounds\n{facts.split(", Python")[0]}')
