@@ -6,6 +6,7 @@ verified at the end on 2 repeats) runs in process for two arms; the report, the 
 table and the budget comparison are then computed from what the runs stored.
 """
 
+import dataclasses
 import json
 import os
 
@@ -85,6 +86,15 @@ def test_an_arm_is_the_study_file_with_the_arms_options_and_the_studys_budget(st
             config.seed) == (1, 2, 2, 2, 4)
     assert assist == 'none' and params['task'] == 'pentagon_puzzle'
     assert answers_runs.arm_setup('tiny', 'cmaes_model_ranked', 1)[1] == 'model_ranked'
+
+
+def test_an_arm_may_change_the_studys_verification_and_nothing_else():
+    study = answers_runs.STUDIES['valve_body']['verify']
+    keep = answers_runs.arm_verify('valve_body', 'paper_keep_answer')
+    assert keep.keep_answer and keep == dataclasses.replace(study, keep_answer=True)
+    assert answers_runs.arm_verify('valve_body', 'paper') == study
+    assert answers_runs.arm_setup('valve_body', 'paper_keep_answer', 1)[0].to_dict() == \
+        answers_runs.arm_setup('valve_body', 'paper', 1)[0].to_dict()
 
 
 def test_the_report_measures_every_answer_on_the_held_out_bank(study, tmp_path):

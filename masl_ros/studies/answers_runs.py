@@ -71,9 +71,12 @@ STUDIES = {
                  'quality_per_generation': True},
 }
 QUALITY_FIELDS = EQUATION_FIELDS + ('n_sequences',)
-# The arms: GA options on top of the study file; assistance; the score's weights.
+# The arms: GA options on top of the study file; assistance; the score's weights; and
+# ``verify``, options on top of the study's verification settings.
 ARMS = {
     'paper': {},
+    # The paper's selection, each point also verifying the answer the last one recommended.
+    'paper_keep_answer': {'verify': {'keep_answer': True}},
     'robust': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True},
     'robust_model_ranked': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
                             'assist': 'model_ranked'},
@@ -131,11 +134,17 @@ def arm_setup(study, arm, seed):
     spec = STUDIES[study]
     options = dict(ARMS[arm])
     assist = options.pop('assist', 'none')
+    options.pop('verify', None)
     params = study_parameters(params_path(spec['params']))
     params = {**params, 'assist': 'none', 'n_generations': spec['n_generations'],
               **spec.get('ga', {})}
     config = GAConfig.from_dict({**ga_config(params, seed).to_dict(), **options})
     return config, assist, params
+
+
+def arm_verify(study, arm) -> VerifySettings:
+    """Return the verification settings of one arm of ``study``."""
+    return dataclasses.replace(STUDIES[study]['verify'], **ARMS[arm].get('verify', {}))
 
 
 def run_one(job):
@@ -165,7 +174,7 @@ def run_one(job):
         outcome = run(store, run_id, config,
                       lambda attempt: cell.run_attempt(attempt.genes, attempt.seed),
                       strategy=strategy, task=params.get('task', 'valve_body'),
-                      verify=spec['verify'], predict_scores=predict,
+                      verify=arm_verify(study, arm), predict_scores=predict,
                       on_generation=on_generation if spec.get('quality_per_generation')
                       else None)
         record = run_record(store, run_id, outcome, config, assist, study, arm, seed)
