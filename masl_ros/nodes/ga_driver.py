@@ -308,8 +308,8 @@ class GaDriver(Node):
         if handled.status is ResultStatus.BUSY:
             self.get_logger().warning(
                 f'{tuple(key)} handed back unrun: {handled.refused}; cell {msg.cell_id!r} is '
-                'sent no more than it holds for a while (attempts_per_cell is above its '
-                'room)', throttle_duration_sec=REPEAT_LOG_PERIOD_S)
+                'sent no more than it holds for a while (its queue is full)',
+                throttle_duration_sec=REPEAT_LOG_PERIOD_S)
         elif not handled.status.counts:
             self.get_logger().info(f'dropped {handled.status.value} result {tuple(key)} '
                                    f'from {msg.cell_id!r}',

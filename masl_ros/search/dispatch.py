@@ -100,8 +100,7 @@ class Dispatcher:
         self._resend_reason = {}  # key -> why it is queued again
         self._done = set()
         self._silent = set()      # cells whose last send timed out and that have not answered
-        self._room = {}           # cell id -> (most it is sent, until s): it handed one back
-        self._full_until = {}     # cell id -> no sends before this time, s (``BUSY_RETRY_S``)
+        self._room = {}           # cell id -> (most it holds, until s): it handed one back
         self.counts = dict.fromkeys(ResultStatus, 0)
         for cell_id in cell_ids:
             self.add_cell(cell_id)
@@ -114,7 +113,6 @@ class Dispatcher:
         """Forget a cell; its attempts in flight, if any, are queued to be sent again."""
         self._silent.discard(cell_id)
         self._room.pop(cell_id, None)
-        self._full_until.pop(cell_id, None)
         self._queue_held_again(cell_id, self._cells.pop(cell_id, []),
                                f'cell {cell_id} left the graph')
 
@@ -169,8 +167,7 @@ class Dispatcher:
         Silent ones (last send timed out) only if all are silent.
         """
         free = sorted((c for c, held in self._cells.items()
-                       if len(held) < self._depth_of(c, now_s)
-                       and now_s >= self._full_until.get(c, now_s)),
+                       if len(held) < self._depth_of(c, now_s)),
                       key=lambda c: len(self._cells[c]))
         answering = [c for c in free if c not in self._silent]
         if answering or len(self._silent & self._cells.keys()) < len(self._cells):
@@ -179,6 +176,7 @@ class Dispatcher:
 
     def _depth_of(self, cell_id, now_s) -> int:
         """Return how many attempts ``cell_id`` may hold now: ``depth``, unless it had no room."""
+        # (0 while a cell that held nothing of ours when it handed one back waits BUSY_RETRY_S.)
         room, until_s = self._room.get(cell_id, (self.depth, now_s))
         return room if now_s < until_s else self.depth
 
@@ -195,7 +193,8 @@ class Dispatcher:
         if refusal:
             return self._receipt(ResultStatus.REFUSED, None, refusal)
         self._silent.discard(cell_id)
-        self._full_until.pop(cell_id, None)
+        if cell_id in self._room and self._room[cell_id][0] == 0:   # waiting, and has room now
+            del self._room[cell_id]
         held = self._cells.get(cell_id, [])
         held[:] = [send for send in held if send[0] != key]
         if key in self._done:
@@ -225,20 +224,17 @@ class Dispatcher:
         if refusal:
             return self._receipt(ResultStatus.REFUSED, None, refusal)
         held = self._cells.get(cell_id, [])
-        mine = [send for send in held if send[0] == key]
-        if mine:   # the cell does not hold what it did not take, whatever became of the attempt
-            held.remove(mine[0])
+        sent = next((send for send in held if send[0] == key), None)
+        if sent is not None:   # the cell does not hold what it did not take, whatever became of it
+            held.remove(sent)
             self._silent.discard(cell_id)   # it answers
-            if held:
-                self._room[cell_id] = (len(held), now_s + ROOM_RETRY_S)
-            else:
-                self._full_until[cell_id] = now_s + BUSY_RETRY_S
+            self._room[cell_id] = (len(held), now_s + (ROOM_RETRY_S if held else BUSY_RETRY_S))
         if key in self._done:
             return self._receipt(ResultStatus.DUPLICATE, None)
         if key not in self._open:
             return self._receipt(ResultStatus.UNKNOWN, None)
-        if mine:   # not yet sent again elsewhere: queued again first
-            self._queue_held_again(cell_id, mine, reason)
+        if sent is not None:   # not yet sent again elsewhere: queued again first
+            self._queue_held_again(cell_id, [sent], reason)
         return self._receipt(ResultStatus.BUSY, None, reason)
 
     def _refusal(self, key, cell_id, check) -> str:
