@@ -11,11 +11,11 @@ import time
 
 import numpy as np
 
+from masl_ros.runs.runner import run
 from masl_ros.search.assist import ModelRanked
-from masl_ros.search.ga import ClanGA
 from masl_ros.search.gene_space import GAConfig
-from masl_ros.search.runner import run
-from masl_ros.search.store import TrialStore
+from masl_ros.search.optimizers.clan_ga import ClanGA
+from masl_ros.store import TrialStore
 from masl_ros.trial import AttemptResult, Outcome
 
 N_GENES = 60

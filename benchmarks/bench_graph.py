@@ -33,13 +33,13 @@ from typing import NamedTuple
 import numpy as np
 
 from masl_interfaces.msg import GeneSequence
+from masl_ros.harness.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
 from masl_ros.nodes.ga_driver import GaDriver
-from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
 from masl_ros.nodes.topics import TRIAL_QOS
+from masl_ros.runs.runner import run
 from masl_ros.search.gene_space import GAConfig
-from masl_ros.search.runner import run
-from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
 from masl_ros.tasks.presets import valve_body_ga_parameters
 
 SIZES = {'n_clans': 4, 'n_children': 5, 'n_repeats': 2, 'n_generations': 2, 'seed': 1}

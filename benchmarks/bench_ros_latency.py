@@ -28,9 +28,9 @@ import rclpy
 
 from masl_interfaces.msg import GeneSequence, TrialResult
 from masl_interfaces.srv import Predict
+from masl_ros.harness.graph import (InProcessGraph, ProcessGraph, reserved_domain,
+                                    synthetic_results, wait_until)
 from masl_ros.nodes.controller import Controller
-from masl_ros.nodes.graph import (InProcessGraph, ProcessGraph, reserved_domain, synthetic_results,
-                                  wait_until)
 from masl_ros.nodes.model import Model
 from masl_ros.nodes.topics import RESULTS_TOPIC, TRIAL_QOS
 from masl_ros.tasks.presets import random_valve_body_genes

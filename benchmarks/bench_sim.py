@@ -35,7 +35,7 @@ TASK_OPTIONS = {'offset_range_m': 0.003}
 TASKS = {'valve_body': ('valve_body_reference_genes', TASK_OPTIONS),
          'pentagon_puzzle': ('pentagon_reference_genes', {}),
          'sun_gear': ('sun_gear_reference_genes', {})}
-REFERENCE_MODULES = ('masl_ros.tasks.presets',   # since the re-layout (issue 10)
+REFERENCE_MODULES = ('masl_ros.tasks.presets',   # since the first re-layout (13423af)
                      'masl_ros.genes', 'masl_ros.tasks.pentagon_puzzle', 'masl_ros.tasks.sun_gear')
 BEFORE_AFTER = ('valve_body', 'pentagon_puzzle')   # the tasks --against compares
 TREE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

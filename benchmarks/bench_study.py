@@ -20,7 +20,7 @@ from ament_index_python.packages import get_package_share_directory
 from bench_graph import machine_facts
 
 from masl_interfaces.msg import GeneSequence
-from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
+from masl_ros.harness.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
 from masl_ros.nodes.topics import TRIAL_QOS
 
 

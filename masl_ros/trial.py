@@ -7,6 +7,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from masl_ros import seeds
+
 
 class Outcome(enum.IntEnum):
     """How an attempt ended; values match ``masl_interfaces/msg/TrialResult``."""
@@ -74,8 +76,7 @@ def attempt_seed(run_seed: int, generation: int, clan: int, member: int, repeat:
 
     With common start offsets the GA passes member 0 for every member of the clan.
     """
-    sequence = np.random.SeedSequence(run_seed, spawn_key=(1, generation, clan, member, repeat))
-    return int(sequence.generate_state(1)[0])
+    return seeds.seed32(run_seed, seeds.ATTEMPT, generation, clan, member, repeat)
 
 
 @dataclass(frozen=True, eq=False)

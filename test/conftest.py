@@ -8,7 +8,7 @@ import pytest
 @pytest.fixture(scope='session')
 def ros_domain():
     """Reserve a free ROS domain id for this test session; discovery stays on loopback."""
-    from masl_ros.nodes.graph import reserved_domain
+    from masl_ros.harness.graph import reserved_domain
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     with reserved_domain() as domain_id:
         os.environ['ROS_DOMAIN_ID'] = str(domain_id)
@@ -18,7 +18,7 @@ def ros_domain():
 @pytest.fixture
 def in_process(ros_domain):
     """Build nodes in this process, spun by an executor thread, torn down after the test."""
-    from masl_ros.nodes.graph import InProcessGraph
+    from masl_ros.harness.graph import InProcessGraph
     graph = InProcessGraph(ros_domain)
     yield graph
     graph.close()
@@ -27,7 +27,7 @@ def in_process(ros_domain):
 @pytest.fixture
 def processes(ros_domain, tmp_path):
     """Start installed executables as OS processes; logs land in the test's tmp_path."""
-    from masl_ros.nodes.graph import ProcessGraph
+    from masl_ros.harness.graph import ProcessGraph
     graph = ProcessGraph(ros_domain, log_dir=str(tmp_path))
     yield graph
     graph.close()

@@ -18,9 +18,9 @@ from ament_index_python.packages import get_package_share_directory
 
 from masl_interfaces.msg import GenerationSummary
 from masl_interfaces.srv import GetQuality
-from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
+from masl_ros.harness.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
 from masl_ros.nodes.topics import LATCHED
-from masl_ros.search.store import TrialStore
+from masl_ros.store import TrialStore
 
 
 def main(argv=None) -> int:

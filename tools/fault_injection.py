@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """
-The long fault-injection campaign (issue 13): kills, malformed input and bursts, with figures.
+The long fault-injection campaign: kills, malformed input and bursts, with figures.
 
     .venv/bin/python tools/fault_injection.py --kills 30 --fuzz 5000 --seed 1
 
@@ -20,10 +20,10 @@ import time
 
 import numpy as np
 
-from masl_ros.nodes import faults
-from masl_ros.nodes.graph import (InProcessGraph, local_ros_environment, ProcessGraph,
-                                  reserved_domain, wait_until)
-from masl_ros.search.store import TrialStore
+from masl_ros.harness import faults
+from masl_ros.harness.graph import (InProcessGraph, local_ros_environment, ProcessGraph,
+                                    reserved_domain, wait_until)
+from masl_ros.store import census, run_record
 
 
 FUZZED_RUN = {'n_clans': 2, 'n_children': 3, 'n_repeats': 2, 'n_generations': 3, 'seed': 11,
@@ -52,9 +52,9 @@ def _fuzz(processes: ProcessGraph, local: InProcessGraph, folder: str, args, rng
         'rss growth MiB': {n: round(faults.rss_mib(p.pid) - memory[n], 1)
                            for n, p in processes.processes.items() if n in memory},
         'store': faults.store_problems(path, 'fuzzed', {}),
-        'stored from fuzz': sum(n for (run_id, cell_id), n in TrialStore.census(path).items()
+        'stored from fuzz': sum(n for (run_id, cell_id), n in census(path).items()
                                 if cell_id == 'intruder' or run_id in ('fuzz', 'burst')),
-        'identical': TrialStore.run_record(path, 'fuzzed') == faults.direct_record(
+        'identical': run_record(path, 'fuzzed') == faults.direct_record(
             os.path.join(folder, 'direct.db'), 'fuzzed', FUZZED_RUN)}
 
 

@@ -1,6 +1,5 @@
 """The GA driver (PC side): evolves gene sequences, sends attempts to cells, logs every result."""
 
-import threading
 import time
 
 import numpy as np
@@ -11,96 +10,21 @@ from std_msgs.msg import Float64MultiArray
 from masl_interfaces.msg import GenerationSummary, GeneSequence, TrialResult
 from masl_ros.nodes.convert import attempt_of, sequence_msg, summary_msg
 from masl_ros.nodes.entry import REPEAT_LOG_PERIOD_S, run
+from masl_ros.nodes.ga_driver_parameters import AUTO, PARAMETERS
 from masl_ros.nodes.model_client import ModelClient
 from masl_ros.nodes.parameters import (absolute_path, declare_parameters, ParameterError,
-                                       ParamSpec, store_path_error)
-from masl_ros.nodes.shared_parameters import DEFAULT_STUDY, GENE_SPACE, SCORING
+                                       store_path_error)
 from masl_ros.nodes.topics import (BEST_GENES, GENE_SEQUENCE, GENERATION_SUMMARY, in_namespace,
                                    LATCHED, RESULTS_QOS, RESULTS_TOPIC, TRIAL_QOS)
+from masl_ros.runs.dispatch import ResultStatus
+from masl_ros.runs.runner import Driver
 from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
-from masl_ros.search.dispatch import ResultStatus
-from masl_ros.search.gene_space import CLAN_GA, ConfigError, GAConfig, OPTIMIZERS, SELECTIONS
-from masl_ros.search.lease import this_process
+from masl_ros.search.gene_space import ConfigError, GAConfig
 from masl_ros.search.optimizers import assist_applies
 from masl_ros.search.plots import save_learning_curve
-from masl_ros.search.runner import Driver
-from masl_ros.search.store import LeaseHeld, RunConfigMismatch, StoreError, TrialStore
 from masl_ros.search.verification import VerifySettings
-from masl_ros.tasks import task_names
+from masl_ros.store import LeaseHeld, LeaseKeeper, RunConfigMismatch, StoreError, TrialStore
 from masl_ros.trial import AttemptKey
-
-AUTO = 'auto'
-
-PARAMETERS = (
-    ParamSpec('run_id', 'valve_body', 'Run name; restarting with the same id resumes the run.'),
-    ParamSpec('store_path', 'masl_trials.db', 'SQLite trial store (created if missing; never '
-              'empty, never a file of another program); a relative path is taken from the '
-              'working directory and logged absolute.'),
-    ParamSpec('task', 'valve_body', 'Task the cells must run (checked by each cell).',
-              choices=task_names()),
-    ParamSpec('cells', [AUTO], 'Cell namespaces to use, or [auto]: every controller found.'),
-    *GENE_SPACE,
-    ParamSpec('sigma0', DEFAULT_STUDY['sigma0'].tolist(), 'Initial mutation spread, Eq. (1).'),
-    ParamSpec('grandparent', DEFAULT_STUDY['grandparent'].tolist(),
-              'Sequence that seeds the clans.'),
-    ParamSpec('n_clans', 4, 'Independent clans.', minimum=1, maximum=1000),
-    ParamSpec('n_children', 10, 'Children K per clan per generation.', minimum=1, maximum=10000),
-    ParamSpec('n_repeats', 5, 'Attempts R per gene sequence.', minimum=1, maximum=1000),
-    ParamSpec('n_generations', 20, 'Generations to run.', minimum=1, maximum=100000),
-    ParamSpec('lambda_s', 1.0, 'Sigma rate when a child takes over, Eq. (2).', 0.0, 10.0),
-    ParamSpec('lambda_f', 0.85, 'Sigma rate when the parent stays, Eq. (2).', 0.0, 10.0),
-    *SCORING,
-    ParamSpec('seed', 0, 'Seed of every random draw of the run.', minimum=0, maximum=2**31 - 1),
-    ParamSpec('optimizer', CLAN_GA, 'What proposes the candidates, over the same genes, '
-              'repeats, budget and verification: the clan GA, uniform random search, '
-              "Optuna's TPE, or CMA-ES from the grandparent (docs/search.md). Model "
-              'assistance applies to clan_ga and cmaes.', choices=OPTIMIZERS),
-    ParamSpec('common_offsets', False, 'All members of a clan-generation get the same offsets.'),
-    ParamSpec('selection', 'paper', "How a clan's winner is chosen: this generation's means "
-              "(paper), a parent's pooled attempts (pooled), or pooled lower bounds (lcb).",
-              choices=SELECTIONS),
-    ParamSpec('lcb_z', 1.0, 'lcb: standard errors below the mean a member is ranked at.',
-              0.0, 10.0),
-    ParamSpec('verify_repeats', 20, 'Attempts per candidate at each verification point on '
-              'fresh common offsets (0: no verification; the answer is the GA best).',
-              minimum=0, maximum=10000),
-    ParamSpec('verify_every', 0, 'Verify also after every this many generations (0: only '
-              'after the last).', minimum=0, maximum=100000),
-    ParamSpec('verify_alpha', 0.05, 'One-sided paired test level an answer must beat the '
-              'grandparent at (Bonferroni over the candidates).', 1e-6, 0.5),
-    ParamSpec('verify_keep_answer', False, 'Verify the last recommended answer again at each '
-              'point, so it is replaced only by a candidate verified better than the '
-              'grandparent.'),
-    ParamSpec('verify_rank', 'verified', 'Rank the verified candidates by their verified '
-              'means, or by the model (a denoiser; still verified).',
-              choices=('verified', 'model')),
-    ParamSpec('attempt_timeout_s', 60.0, 'Send an attempt again after this long without '
-              'a result, wall s.', 0.1, 86400.0),
-    ParamSpec('attempts_per_cell', 2, 'Attempts a cell holds at once: the one it runs and the '
-              'ones sent ahead to wait behind it, so it starts the next without a round trip '
-              'to this driver (1: one at a time). One a cell has no room for (its '
-              'max_queued_attempts) is handed back unrun and sent again.',
-              minimum=1, maximum=100),
-    ParamSpec('dispatch_period_s', 0.1, 'How often the driver looks for cells that joined or '
-              'left and for attempts without a result in time, s. A result, and a cell '
-              'starting to listen, are answered at once.', 0.001, 10.0),
-    ParamSpec('assist', 'none', 'Child selection from generation warmup_generations on.',
-              choices=('none', 'model_ranked', 'quality_gated')),
-    ParamSpec('warmup_generations', 3, 'Unassisted generations first.', minimum=0,
-              maximum=100000),
-    ParamSpec('candidate_pool', 1000, 'Candidates per clan ranked by the model.', minimum=1,
-              maximum=1000000),
-    ParamSpec('min_random', 0, 'quality_gated: children always left to chance.', minimum=0,
-              maximum=10000),
-    ParamSpec('model_node', '/model', 'Node whose predict and get_quality services rank.'),
-    ParamSpec('model_timeout_s', 10.0, 'Give up on the model after this long, s.', 0.01, 600.0),
-    ParamSpec('learning_curve_png', '', 'Write the learning curve here when done ("" = no).'),
-    ParamSpec('exit_when_done', False, 'Shut the node down when the run is complete.'),
-    ParamSpec('lease_timeout_s', 30.0, "The driver holds its run's lease in the store with a "
-              'heartbeat every third of this; a lease without a beat for this long (or whose '
-              'process on this machine has ended) is taken over by the next driver, s.',
-              0.5, 3600.0),
-)
 
 
 class GaDriver(Node):
@@ -134,7 +58,7 @@ class GaDriver(Node):
                                           f'lease_timeout_s, or its process has ended)')
             self._build_driver()
         except BaseException:
-            self.store.release_lease(p['run_id'], self.holder)
+            self.lease.close()
             self.store.close()
             raise
         self._cell_topics = {}
@@ -144,11 +68,7 @@ class GaDriver(Node):
         self.create_subscription(TrialResult, RESULTS_TOPIC, self._on_result, RESULTS_QOS)
         self.create_timer(p['dispatch_period_s'], lambda: self._dispatch(look_for_cells=True))
         self.create_timer(10.0, self._log_progress)
-        # Its own thread: a beat must not wait behind a dispatch that waits on the model.
-        self._stop_beating = threading.Event()
-        self._beater = threading.Thread(target=self._beat_loop, name='lease heartbeat',
-                                        daemon=True)
-        self._beater.start()
+        self.lease.start()
         self.get_logger().info(
             f'run {p["run_id"]!r}: {self.driver.n_attempts} attempts planned, '
             f'{self.driver.replayed} resumed, store {self.store.path}, '
@@ -161,37 +81,21 @@ class GaDriver(Node):
 
     def _take_lease(self):
         """Hold the run's lease in the store (return whom it took it over from), or refuse."""
-        p = self.config
-        self.holder = this_process()
         self.exit_code = 0
-        self._lease_lost = False
+        self.lease = LeaseKeeper(self.store, self.config['run_id'],
+                                 self.config['lease_timeout_s'], self._on_lease_lost,
+                                 self.get_logger().warning)
+        self.holder = self.lease.holder
         try:
-            previous = self.store.acquire_lease(p['run_id'], self.holder, p['lease_timeout_s'])
+            return self.lease.acquire()
         except (LeaseHeld, StoreError) as error:
             self.store.close()
             raise ParameterError(f'{error}; this driver does not start') from error
-        return previous
 
-    def _beat_loop(self) -> None:
-        while not self._stop_beating.wait(self.config['lease_timeout_s'] / 3.0):
-            self._beat()
-
-    def _beat(self) -> None:
-        if self._lease_lost:
-            return
-        try:
-            held = self.store.beat(self.config['run_id'], self.holder)
-        except StoreError as error:
-            self.get_logger().warning(f'lease heartbeat not written: {error}')
-            return
-        if not held:
-            self._lease_lost = True
-            self.exit_code = 2
-            self.get_logger().error(
-                f'{self.holder.describe()} lost its lease of run {self.config["run_id"]!r}: '
-                f'another driver took it over (no heartbeat here for lease_timeout_s '
-                f'{self.config["lease_timeout_s"]:g} s); stopping without another write')
-            self.context.try_shutdown()
+    def _on_lease_lost(self, message: str) -> None:
+        self.exit_code = 2
+        self.get_logger().error(message)
+        self.context.try_shutdown()
 
     def _build_driver(self) -> None:
         p = self.config
@@ -271,7 +175,7 @@ class GaDriver(Node):
 
     def _dispatch(self, look_for_cells: bool = False) -> None:
         """Send what is due; first look for cells that joined or left (timer, topic matched)."""
-        if self._lease_lost:
+        if self.lease.lost:
             return
         if self.driver.held:
             self._handle(self.driver.commit_pending())
@@ -288,7 +192,7 @@ class GaDriver(Node):
                 self.get_clock().now().to_msg()))
 
     def _on_result(self, msg: TrialResult) -> None:
-        if msg.run_id != self.config['run_id'] or self._lease_lost:
+        if msg.run_id != self.config['run_id'] or self.lease.lost:
             return
         key = AttemptKey(msg.run_id, msg.trial_id, msg.repeat_index)
         try:
@@ -381,14 +285,8 @@ class GaDriver(Node):
 
     def destroy_node(self):
         """Release the run's lease, close the store (all is committed), leave the graph."""
-        self._stop_beating.set()
-        self._beater.join()
+        self.lease.close()
         self.model.close()
-        if not self._lease_lost:
-            try:
-                self.store.release_lease(self.config['run_id'], self.holder)
-            except StoreError as error:   # it goes stale after lease_timeout_s instead
-                self.get_logger().warning(f'lease not released: {error}')
         self.store.close()
         return super().destroy_node()
 

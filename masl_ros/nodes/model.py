@@ -21,7 +21,7 @@ from masl_ros.nodes.topics import (DIAGNOSTICS, GET_QUALITY, in_namespace, PREDI
                                    RESULTS_TOPIC)
 from masl_ros.search.gene_space import ConfigError, GeneSpace
 from masl_ros.search.scoring import Scoring
-from masl_ros.search.store import StoreError, TrialStore
+from masl_ros.store import StoreError, TrialStore
 from masl_ros.tasks import task_names
 from masl_ros.trial import AttemptKey, parse_trial_id
 

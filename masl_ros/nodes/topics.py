@@ -6,7 +6,7 @@ RESULTS_TOPIC = '/trial_results'          # every cell's TrialResult, heard by d
 TRIAL_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 # How the driver and the model listen to results: a deep reader queue holds what DDS
 # delivers until the executor takes it, so results from many cells at once are not
-# overwritten (depth 100 kept 60 of 3000 in test_graph_services.py), and a flood is bounded
+# overwritten (depth 100 kept 60 of 3000 in graph/test_model_services.py), and a flood is bounded
 # (about 10 MB) whatever the middleware's own limits.
 RESULTS_QOS = QoSProfile(depth=10_000, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)

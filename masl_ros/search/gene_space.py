@@ -15,7 +15,7 @@ LCB = 'lcb'         # pooled, ranked by mean - z * SE
 RACING = 'racing'   # pooled, adaptive repeats: members clearly behind stop early
 SELECTIONS = (PAPER, POOLED, LCB, RACING)
 
-CLAN_GA = 'clan_ga'       # the paper's clan GA (masl_ros.search.ga, masl_ros.search.racing)
+CLAN_GA = 'clan_ga'       # the paper's clan GA (search.optimizers.clan_ga, .racing)
 RANDOM_SEARCH = 'random'  # uniform random search (masl_ros.search.optimizers.random_search)
 TPE = 'tpe'               # Optuna's TPESampler (masl_ros.search.optimizers.tpe)
 CMAES = 'cmaes'           # the cmaes library's CMA, one per clan (search.optimizers.cma_es)
@@ -126,7 +126,7 @@ class GAConfig:
     parent keep every attempt it had as parent (and as the child that took over) and
     compares their mean; ``'lcb'`` pools too and compares lower confidence bounds, mean
     score minus ``lcb_z`` standard errors; ``'racing'`` pools and spends the clan's
-    ``(K + 1) R`` attempts adaptively (``masl_ros.search.racing``; docs/genes.md).
+    ``(K + 1) R`` attempts adaptively (``masl_ros.search.optimizers.racing``; docs/genes.md).
 
     ``optimizer`` is what proposes the candidates (``OPTIMIZERS``; docs/search.md): the clan
     GA, or random search, Optuna's TPE or CMA-ES over the same gene space, repeats and

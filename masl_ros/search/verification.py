@@ -4,7 +4,7 @@ Verification before any answer: the run's candidates re-run on fresh, common sta
 At a verification point (after a GA generation) every candidate — the grandparent, every
 clan's parent and, when a model is up, the model's best predicted sequence — runs
 ``repeats`` attempts on the same offsets, drawn from the run seed with spawn key
-``(VERIFY_KEY, generation, repeat)``: disjoint from the GA's keys ``(0, ...)`` and
+``(seeds.VERIFY, generation, repeat)``: disjoint from the GA's keys ``(0, ...)`` and
 ``(1, ...)`` and from the held-out bank's ``(2, ...)`` (``masl_ros.studies.held_out``).
 
 The answer is the candidate with the best verified mean Eq. (3) score, if it beats the
@@ -21,10 +21,10 @@ import re
 import numpy as np
 from scipy import stats
 
+from masl_ros import seeds
 from masl_ros.checks import check_count
 from masl_ros.trial import Attempt, AttemptKey, Trial
 
-VERIFY_KEY = 3
 VERIFY = 'verify'
 GRANDPARENT = 'grandparent'
 MODEL_BEST = 'model best'
@@ -52,8 +52,7 @@ def parse_verification_id(trial_id: str) -> tuple:
 
 def verification_seed(run_seed: int, generation: int, repeat: int) -> int:
     """Return the start-uncertainty seed (uint32) of a verification repeat (every candidate)."""
-    sequence = np.random.SeedSequence(run_seed, spawn_key=(VERIFY_KEY, generation, repeat))
-    return int(sequence.generate_state(1)[0])
+    return seeds.seed32(run_seed, seeds.VERIFY, generation, repeat)
 
 
 @dataclass(frozen=True)

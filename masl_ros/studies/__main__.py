@@ -14,10 +14,10 @@ import sys
 # Each study: its module and one line on what it does.
 STUDIES = {
     'answers': ('masl_ros.studies.answers',
-                'the answer a run delivers, held out, per arm (issue 8); budgets compared '
-                '(issue 11)'),
+                'the answer a run delivers, held out, per arm; budgets and optimizers '
+                'compared'),
     'assist': ('masl_ros.studies.assist',
-               'unassisted vs model-ranked vs quality-gated GA, over ROS (issue 5)'),
+               'unassisted vs model-ranked vs quality-gated GA, over ROS'),
     'direct': ('masl_ros.studies.direct',
                'one unassisted study parameter file run on the core, no ROS'),
     'pairs': ('masl_ros.studies.pairs',

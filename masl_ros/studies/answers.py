@@ -1,10 +1,10 @@
 """
-The answers study (issue 8): the answer a run delivers, measured on held-out offsets, per arm.
+The answers study: the answer a run delivers, measured on held-out offsets, per arm.
 
 ``run`` runs (or resumes) each study, arm and seed in process (``answers_runs``); ``report``
 measures the answer at each verification point and the GA's own best on the held-out bank
 (failure = t_max) with the paired difference to the grandparent (``answers_report``);
-``compare`` tabulates every arm at every budget of a task (issue 11); ``drift`` sets a
+``compare`` tabulates every arm at every budget of a task; ``drift`` sets a
 report beside an earlier one of the same runs (``--before``, e.g. another physics).
 
     .venv/bin/python -m masl_ros.studies answers run --study valve_body --arms paper robust \
@@ -32,7 +32,7 @@ def main(argv=None, prog=None) -> int:
     parser.add_argument('--task', choices=sorted(COMPARISONS),
                         help="compare: the task whose budgets' studies are compared")
     parser.add_argument('--arms', nargs='+', choices=sorted(ARMS),
-                        help="default: paper robust (compare: issue 11's six arms; drift: "
+                        help='default: paper robust (compare: the six optimizer arms; drift: '
                         'every arm in both reports)')
     parser.add_argument('--seeds', nargs='+', type=int, default=[1, 2, 3, 4, 5])
     parser.add_argument('--work', help="folder of the runs' stores and JSON (not for drift)")

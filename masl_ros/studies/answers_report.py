@@ -7,21 +7,21 @@ import os
 import numpy as np
 
 from masl_ros.search.gene_space import GAConfig
-from masl_ros.search.store import TrialStore
+from masl_ros.store import TrialStore
 from masl_ros.studies.answers_plots import plot, plot_comparison, plot_generations
 from masl_ros.studies.answers_runs import held_out, HELD_OUT_ROOT, QUALITY_FIELDS
 from masl_ros.studies.files import dump_json, load_json
 from masl_ros.studies.held_out import paired_difference, summarize
 from masl_ros.trial import CHILD
 
-# Issue 11's comparison: the study of each budget (attempts, verification included), per task.
+# The budgets compared: the study of each budget (attempts, verification included), per task.
 COMPARISONS = {
     'valve_body': {440: 'valve_body_440', 1100: 'valve_body_1100', 4400: 'valve_body'},
     'puzzle_2param': {440: 'puzzle_2param_440', 1100: 'puzzle_2param_1100',
                       4400: 'puzzle_2param_4400'},
 }
 COMPARE_ARMS = ('paper', 'paper_model_ranked', 'random', 'tpe', 'cmaes', 'cmaes_model_ranked')
-REFERENCE_ARM = 'paper_model_ranked'   # the project's best configuration (issue 8)
+REFERENCE_ARM = 'paper_model_ranked'   # the best configuration of the answers study
 
 
 def _validation(cache, genes, scoring):

@@ -1,7 +1,7 @@
 """
 The answers study's studies, arms and runs: each run in process, resumable, held out after.
 
-Each run is the in-process core (``masl_ros.search.runner.run`` on one ``Cell``; assisted arms fit
+Each run is the in-process core (``masl_ros.runs.runner.run`` on one ``Cell``; assisted arms fit
 the paper's MLP in process on the run's committed attempts, as the model node does for a
 run-pinned request), resumable from its own trial store. The answers it delivers are measured
 on the held-out bank (``masl_ros.studies.held_out``), cached by genes.
@@ -19,12 +19,12 @@ from masl_ros.learning.dataset import group_repeats
 from masl_ros.learning.learner import predicted_scores
 from masl_ros.learning.network import PerformanceModel
 from masl_ros.learning.quality import assess_quality, EQUATION_FIELDS
+from masl_ros.runs.runner import run
 from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.search.gene_space import GAConfig
-from masl_ros.search.runner import run
-from masl_ros.search.store import TrialStore
 from masl_ros.search.verification import VerifySettings
 from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
 from masl_ros.studies.direct import ga_config, study_parameters
 from masl_ros.studies.files import dump_json, load_json, params_path
 from masl_ros.studies.held_out import held_out_seeds
@@ -39,7 +39,7 @@ STUDIES = {
     # verification after generations 3, 7, 11 (<= 3 candidates x 20).
     'puzzle_2param': {'params': 'pentagon_puzzle_2param.yaml', 'n_generations': 12,
                       'verify': VerifySettings(repeats=20, every=4), 'hidden': (10,)},
-    # Issue 11's short comparison: 2 clans x 6 x 3 repeats x 10 generations = 360 GA
+    # The budgets compared, short: 2 clans x 6 x 3 repeats x 10 generations = 360 GA
     # attempts, verification at the end (<= 4 candidates x 20): <= 440 attempts in all.
     'valve_body_440': {'params': 'valve_body.yaml', 'n_generations': 10,
                        'ga': {'n_clans': 2, 'n_children': 5, 'n_repeats': 3},
@@ -48,7 +48,7 @@ STUDIES = {
     'valve_body_1100': {'params': 'valve_body.yaml', 'n_generations': 13,
                         'ga': {'n_clans': 4, 'n_children': 5, 'n_repeats': 3},
                         'verify': VerifySettings(repeats=20), 'hidden': (20,)},
-    # The puzzle's Table II genes at issue 11's budgets: 1 clan x 11 x 3 x 11 = 363 and
+    # The puzzle's Table II genes at the compared budgets: 1 clan x 11 x 3 x 11 = 363 and
     # 2 clans x 11 x 3 x 15 = 990 GA attempts, verification at the end (<= 3 or 4 x 20).
     'puzzle_2param_440': {'params': 'pentagon_puzzle_2param.yaml', 'n_generations': 11,
                           'verify': VerifySettings(repeats=20), 'hidden': (10,)},
@@ -60,7 +60,7 @@ STUDIES = {
     'puzzle_2param_4400': {'params': 'pentagon_puzzle_2param.yaml', 'n_generations': 18,
                            'ga': {'n_clans': 4, 'n_repeats': 5},
                            'verify': VerifySettings(repeats=20, every=6), 'hidden': (10,)},
-    # Issue 12: the paper's full puzzle (Fig. 5-6, Table I) and sun gear (Fig. 11-12, Table
+    # The rest of the paper: the full puzzle (Fig. 5-6, Table I) and sun gear (Fig. 11-12, Table
     # III), 1 clan x 11 x 3 repeats x 12 generations = 396 GA attempts, verification after
     # generations 3, 7, 11 (<= 3 candidates x 20); the model's quality after every generation.
     'puzzle_full': {'params': 'pentagon_puzzle_full.yaml', 'n_generations': 12,
@@ -89,7 +89,7 @@ ARMS = {
     'robust_gentle': {'selection': 'lcb', 'lcb_z': 2.0, 'common_offsets': True,
                       'beta': 0.8, 'f_max_n': 20.0},
     'paper_gentle': {'beta': 0.8, 'f_max_n': 20.0},
-    # Issue 11: the other optimizers over the same genes, repeats, budget and verification.
+    # The other optimizers over the same genes, repeats, budget and verification.
     'random': {'optimizer': 'random'},
     'tpe': {'optimizer': 'tpe'},
     'cmaes': {'optimizer': 'cmaes'},

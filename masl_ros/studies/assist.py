@@ -1,5 +1,5 @@
 """
-The assist study (issue 5): unassisted, model-ranked and quality-gated GA runs over ROS.
+The assist study: unassisted, model-ranked and quality-gated GA runs over ROS.
 
 ``--study <name>`` runs another study file ``params/<name>.yaml`` instead (e.g.
 ``pentagon_puzzle_2param``): every arm uses that one file with the driver's ``assist`` set
@@ -34,9 +34,9 @@ from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 
 from masl_interfaces.srv import GetQuality
+from masl_ros.harness.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
 from masl_ros.learning.quality import COUNT_FIELDS, EQUATION_FIELDS
-from masl_ros.nodes.graph import InProcessGraph, ProcessGraph, reserved_domain, wait_until
-from masl_ros.search.store import TrialStore
+from masl_ros.store import TrialStore
 from masl_ros.studies.assist_report import (arm_study, ARMS, report, run_params, study_params,
                                             validate_held_out, write_run)
 

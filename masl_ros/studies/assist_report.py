@@ -11,11 +11,11 @@ import os
 import numpy as np
 import yaml
 
+from masl_ros.runs.runner import resume_ga
 from masl_ros.search.assist import ModelRanked, QualityGated, Unassisted
 from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.plots import best_clan_time_s, plot_learning_curves
-from masl_ros.search.runner import resume_ga
-from masl_ros.search.store import TrialStore
+from masl_ros.store import TrialStore
 from masl_ros.studies.files import dump_json, load_json, params_path
 from masl_ros.studies.held_out import held_out_seeds, paired_difference, run_sequences, validate
 from masl_ros.trial import CHILD

@@ -14,10 +14,10 @@ import time
 
 import yaml
 
+from masl_ros.runs.runner import run
 from masl_ros.search.gene_space import GAConfig
-from masl_ros.search.runner import run
-from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
 
 
 def study_parameters(path: str) -> dict:

@@ -1,9 +1,9 @@
 """
 Held-out validation: gene sequences re-run on a fixed bank of start offsets the GA never saw.
 
-The bank's seeds come from ``numpy.random.SeedSequence(root, spawn_key=(HELD_OUT_KEY, i))``;
+The bank's seeds come from ``seeds.HELD_OUT`` (``masl_ros.seeds``);
 the GA draws its clans from spawn keys ``(0, ...)`` and its attempt seeds from ``(1, ...)``
-(``masl_ros.search.ga``), so no held-out seed is a GA seed by construction.
+(``masl_ros.search.optimizers.clan_ga``), so no held-out seed is a GA seed by construction.
 """
 
 from dataclasses import dataclass
@@ -11,14 +11,14 @@ import math
 
 import numpy as np
 
+from masl_ros import seeds
 from masl_ros.checks import check_count
 from masl_ros.search.assist import Unassisted
 from masl_ros.search.gene_space import GAConfig
-from masl_ros.search.runner import new_ga
+from masl_ros.search.optimizers import new_optimizer
 from masl_ros.search.verification import is_verification_id
 from masl_ros.trial import Outcome
 
-HELD_OUT_KEY = 2
 _UINT32_END = 2 ** 32
 
 
@@ -26,8 +26,8 @@ def held_out_seeds(n_seeds: int, root: int = 0) -> np.ndarray:
     """Return ``n_seeds`` start-uncertainty seeds (uint32) of the held-out bank ``root``."""
     check_count('n_seeds', n_seeds, 2, why='a standard error needs two')
     check_count('root', root, 0)
-    return np.array([np.random.SeedSequence(root, spawn_key=(HELD_OUT_KEY, i))
-                     .generate_state(1)[0] for i in range(n_seeds)], dtype=np.uint32)
+    return np.array([seeds.seed32(root, seeds.HELD_OUT, i) for i in range(n_seeds)],
+                    dtype=np.uint32)
 
 
 @dataclass(frozen=True, eq=False)
@@ -145,7 +145,7 @@ def run_sequences(store, run_id: str) -> RunSequences:
     if stored is None:
         raise ValueError(f'run {run_id!r} is not in {store.path}')
     config = GAConfig.from_dict(stored['ga'])
-    ga = new_ga(config, run_id, Unassisted(), planned=store.load_plan(run_id))
+    ga = new_optimizer(config, run_id, Unassisted(), planned=store.load_plan(run_id))
     ga.replay(a for a in store.attempts(run_id) if not is_verification_id(a.key.trial_id))
     history = ga.history
     grandparent_time_s = (float(np.mean([c.parent_mean_time_s for c in history[0].clans]))

@@ -15,12 +15,12 @@ from masl_ros.genes import Primitive, stage_bounds
 from masl_ros.learning.dataset import group_repeats
 from masl_ros.learning.network import PerformanceModel
 from masl_ros.learning.quality import assess_quality, COUNT_FIELDS, EQUATION_FIELDS
+from masl_ros.runs.runner import run
 from masl_ros.search.gene_space import GAConfig
 from masl_ros.search.plots import best_clan_time_s
-from masl_ros.search.runner import run
 from masl_ros.search.scoring import Scoring
-from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
 from masl_ros.tasks.presets import (VALVE_BODY_EVOLVED, valve_body_reference_genes,
                                     VALVE_BODY_SIGMA0)
 

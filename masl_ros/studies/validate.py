@@ -16,8 +16,8 @@ import json
 import numpy as np
 
 from masl_ros.genes import LAYOUT, Primitive, STAGE_LENGTH
-from masl_ros.search.store import TrialStore
 from masl_ros.sim.cell import Cell
+from masl_ros.store import TrialStore
 from masl_ros.studies.held_out import held_out_seeds, paired_difference, run_sequences, validate
 
 HEADER = ('| genes | GA estimate (s) | held-out expected time (s) | minus grandparent (s) '

@@ -1,151 +1,217 @@
 """
-The shared shape of the optimizers beside the clan GA: batches of candidates, ask/tell.
+The one interface every optimizer implements: generations of trials, ask/tell by attempt.
 
-A generation is ``n_clans x (n_children + 1)`` candidates, each run ``n_repeats`` times
-(the clan GA's budget and trial ids ``g<gen>-c<clan>-m<member>``), so the Driver, the
-Dispatcher, the trial store, verification and budget accounting take them unchanged.
-The attempt bookkeeping (``attempts``, ``pending_attempts``, ``tell``, ``replay``) is the
-clan GA's, inherited; an optimizer supplies ``_propose`` (every candidate of a generation,
-drawn when it starts) and ``_learn`` (its update, when the generation's results are all
-in). So the order in which results arrive changes nothing, and a resume that replays the
-stored results in key order rebuilds the sampler's state exactly (docs/search.md).
+A generation is ``n_clans x (n_children + 1)`` trials (ids ``g<gen>-c<clan>-m<member>``),
+each run ``n_repeats`` times, drawn when the generation starts (``_start_generation``) and
+learned from when all its results are in (``_finish_generation``). So the order in which
+results arrive changes nothing, and a resume that replays the stored results in key order
+rebuilds the optimizer exactly. The Driver, the dispatcher, the trial store, verification
+and the budget see only this interface (docs/search.md).
 """
+
+import abc
+from dataclasses import dataclass
 
 import numpy as np
 
-from masl_ros.search.assist import MODEL, Unassisted
-from masl_ros.search.ga import _MemberAttempts, ClanGA, ClanSummary, GenerationSummary
-from masl_ros.trial import Trial, trial_id_of
+from masl_ros.search.assist import Unassisted
+from masl_ros.trial import Attempt, attempt_seed, AttemptKey, parse_trial_id
 
 
-def derived_seed(run_seed: int, *key) -> int:
-    """Return a uint32 seed for a sampler, fixed by the run seed and ``key``."""
-    return int(np.random.SeedSequence(run_seed, spawn_key=key).generate_state(1)[0])
-
-
-class BatchOptimizer(ClanGA):
+@dataclass(frozen=True, eq=False)
+class ClanSummary:
     """
-    Base of the non-GA optimizers; the same ask/tell interface as ``ga.ClanGA``.
+    One clan's generation: how its parent did, who won, and the next sigma.
 
-    The search dimensions are the mutable genes with ``sigma0 > 0`` (a gene the GA never
-    mutates is never searched); the others keep the grandparent's value.
+    Mean times count a failed attempt as ``t_max_s`` (it did not assemble in time). The
+    parent's numbers are of this generation's attempts; the winner's are of the attempts
+    the selection judged it on (``best_attempts``: R, or more for a pooled parent).
     """
 
-    name = ''
-    assisted = False   # whether model assistance (``assist``) applies
+    clan: int
+    parent_mean_score: float
+    parent_mean_time_s: float
+    best_member: int
+    best_mean_score: float
+    best_mean_time_s: float
+    best_success_rate: float
+    best_attempts: int
+    child_took_over: bool
+    sigma_used: np.ndarray
+    sigma_next: np.ndarray
+    best_genes: np.ndarray
+    note: str
+
+    def to_dict(self) -> dict:
+        """Return plain JSON-able values."""
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True)
+class GenerationSummary:
+    """Every clan's summary of one completed generation (a point of the learning curve)."""
+
+    generation: int
+    clans: tuple
+
+    @property
+    def best_clan(self) -> ClanSummary:
+        """Return the clan whose winner has the highest mean score (lowest index on ties)."""
+        return max(self.clans, key=lambda c: (c.best_mean_score, -c.clan))
+
+    def to_dict(self) -> dict:
+        """Return plain JSON-able values."""
+        return {'generation': self.generation, 'clans': [c.to_dict() for c in self.clans]}
+
+
+@dataclass(frozen=True, eq=False)
+class MemberAttempts:
+    """The attempts a member is judged on: scores, times (failure = t_max), successes."""
+
+    scores: np.ndarray
+    times_s: np.ndarray
+    succeeded: np.ndarray
+
+    def extended(self, other) -> 'MemberAttempts':
+        """Return these attempts followed by ``other``'s."""
+        return MemberAttempts(np.concatenate([self.scores, other.scores]),
+                              np.concatenate([self.times_s, other.times_s]),
+                              np.concatenate([self.succeeded, other.succeeded]))
+
+
+class Optimizer(abc.ABC):
+    """
+    Ask/tell over generations: ``plan`` and ``pending_attempts`` ask, ``tell`` answers.
+
+    ``planned`` maps trial ids to stored ``Trial``s (from ``TrialStore.load_plan``): a
+    generation found there is taken as stored instead of drawn again, so a resumed run
+    evaluates exactly the trials it had dispatched, even with a model in the loop.
+    A subclass draws a generation in ``_start_generation`` (setting ``_plan``) and
+    selects in ``_finish_generation`` (returning its ``GenerationSummary``).
+    """
 
     def __init__(self, config, run_id: str, strategy=None, planned=None):
-        strategy = strategy if strategy is not None else Unassisted()
-        if not self.assisted and strategy.describe() != Unassisted().describe():
-            raise ValueError(f'model assistance does not apply to optimizer {self.name!r} '
-                             f'(docs/search.md); use assist none')
-        self.dims = np.flatnonzero(config.mutable & (config.sigma0 > 0.0))
-        self._prepare(config)
-        super().__init__(config, run_id, strategy, planned)
+        self.config = config
+        self.run_id = run_id
+        self.strategy = strategy if strategy is not None else Unassisted()
+        self.scoring = config.scoring
+        self.history = []
+        self._planned = dict(planned or {})
+        self._parents = np.tile(config.grandparent, (config.n_clans, 1))
+        self._sigmas = np.tile(config.sigma0, (config.n_clans, 1))
+        self.generation = 0
+        self._start_generation()
 
-    def _prepare(self, config):
-        """Set up the sampler before the first generation is drawn."""
+    @property
+    def done(self) -> bool:
+        """Tell whether every generation is complete."""
+        return self.generation >= self.config.n_generations
 
-    def _propose(self, use_model: bool) -> tuple:
+    @property
+    def parents(self) -> np.ndarray:
+        """Return the current parent of each clan, shape (n_clans, n_genes)."""
+        return self._parents.copy()
+
+    @property
+    def sigmas(self) -> np.ndarray:
+        """Return the current mutation spread of each clan, shape (n_clans, n_genes)."""
+        return self._sigmas.copy()
+
+    @property
+    def best_genes(self) -> np.ndarray:
+        """Return the best clan's winner of the last generation (before any: grandparent)."""
+        if not self.history:
+            return self.config.grandparent.copy()
+        return self.history[-1].best_clan.best_genes.copy()
+
+    @property
+    def plan(self) -> tuple:
+        """Return the current generation's trials (empty when done); save it before dispatching."""
+        return self._plan
+
+    def attempts(self) -> list:
+        """Return all attempts of the current generation, ordered by clan, member, repeat."""
+        common = self.config.common_offsets  # common random numbers: the parent's offsets
+        return [Attempt(self.run_id, trial, r, attempt_seed(
+                    self.config.seed, trial.generation, trial.clan,
+                    0 if common else trial.member, r))
+                for trial in self._plan for r in range(self.config.n_repeats)]
+
+    def pending_attempts(self) -> list:
+        """Return the attempts of the current generation that have no result yet."""
+        return [a for a in self.attempts() if not self._told[self._index(a.key)]]
+
+    def tell(self, key: AttemptKey, result):
         """
-        Return ``(genes, origins, notes)`` of every candidate of the generation, in trial order.
+        Record one attempt's result; return the GenerationSummary it completed, else None.
 
-        ``genes`` has shape ``(n_clans * (K + 1), n_genes)``; ``use_model`` False means the
-        generation's plan is stored (a resume): draw alike but do not ask the model.
+        Raises ValueError for an attempt that is not an open attempt of the current
+        generation (unknown, already told, or of another run or generation).
         """
-        raise NotImplementedError
+        index = self._index(key)
+        if self._told[index]:
+            raise ValueError(f'attempt {tuple(key)} was already told')
+        self._scores[index] = self.scoring.score(result)
+        self._times_s[index] = self.scoring.counted_time_s(result)
+        self._succeeded[index] = result.succeeded
+        self._told[index] = True
+        if not self._told.all():
+            return None
+        return self._complete_generation()
 
-    def _learn(self, members) -> list:
-        """Update from ``members[clan][member]`` (``_MemberAttempts``); return ClanSummaries."""
-        raise NotImplementedError
+    def _complete_generation(self):
+        """Select, record the generation's summary, start the next; return the summary."""
+        summary = self._finish_generation()
+        self.history.append(summary)
+        self.generation += 1
+        self._start_generation()
+        return summary
 
-    def genes_of(self, values) -> np.ndarray:
-        """Return the grandparent with the search dimensions set to ``values``, in bounds."""
-        genes = self.config.grandparent.copy()
-        genes[self.dims] = values
-        return np.clip(genes, self.config.lo, self.config.hi)
+    def _reset_results(self, n_repeats):
+        """Clear the generation's result arrays, shape (clans, members, ``n_repeats``)."""
+        shape = (self.config.n_clans, self.config.n_children + 1, n_repeats)
+        self._scores = np.zeros(shape)
+        self._times_s = np.zeros(shape)
+        self._succeeded = np.zeros(shape, dtype=bool)
+        self._told = np.zeros(shape, dtype=bool)
 
+    def replay(self, stored) -> int:
+        """
+        Tell stored attempts (anything with ``.key`` and ``.result``) in generation order.
+
+        Returns how many were told. Used on resume, with the store's attempts of this run.
+        """
+        records = sorted(stored, key=lambda s: parse_trial_id(s.key.trial_id) + (s.key.repeat,))
+        for record in records:
+            self.tell(record.key, record.result)
+        return len(records)
+
+    def new_attempts(self) -> list:
+        """Return attempts opened within a generation since the last call (none here)."""
+        return []
+
+    def _index(self, key):
+        return self._index_of(key, self.config.n_repeats)
+
+    def _index_of(self, key, n_repeats):
+        if key.run_id != self.run_id:
+            raise ValueError(f'attempt {tuple(key)} belongs to run {key.run_id!r}, '
+                             f'not {self.run_id!r}')
+        generation, clan, member = parse_trial_id(key.trial_id)
+        if generation != self.generation:
+            raise ValueError(f'attempt {tuple(key)} is of generation {generation}, but '
+                             f'generation {self.generation} is open')
+        c = self.config
+        if not (clan < c.n_clans and member <= c.n_children and 0 <= key.repeat < n_repeats):
+            raise ValueError(f'attempt {tuple(key)} is outside {c.n_clans} clans x '
+                             f'{c.n_children + 1} members x {n_repeats} repeats')
+        return clan, member, key.repeat
+
+    @abc.abstractmethod
     def _start_generation(self):
-        c = self.config
-        self._reset_results(c.n_repeats)
-        if self.done:
-            self._plan = ()
-            return
-        g = self.generation
-        ids = [trial_id_of(g, clan, m) for clan in range(c.n_clans)
-               for m in range(c.n_children + 1)]
-        stored = ids[0] in self._planned
-        genes, origins, notes = self._propose(use_model=not stored)
-        drawn = tuple(Trial(i, g, *divmod(k, c.n_children + 1), genes[k], origins[k], notes[k])
-                      for k, i in enumerate(ids))
-        self._plan = self._stored_trials(ids, drawn) if stored else drawn
+        """Reset the results and draw the open generation's plan (``_plan``; () when done)."""
 
-    def _stored_trials(self, ids, drawn):
-        """Return the stored plan; where no model chose, it must be what was drawn now."""
-        missing = [i for i in ids if i not in self._planned]
-        if missing:
-            raise ValueError(f'the stored plan lacks trials {missing}')
-        trials = tuple(self._planned[i] for i in ids)
-        for stored, now in zip(trials, drawn):
-            if MODEL not in (stored.origin, now.origin) and \
-                    not np.array_equal(stored.genes, now.genes):
-                raise ValueError(f'stored trial {stored.trial_id} differs from the one '
-                                 f'{self.name} draws; the store does not belong to this '
-                                 f'config and seed')
-        return trials
-
-    def _finish_generation(self):
-        c = self.config
-        members = [[_MemberAttempts(self._scores[clan, m], self._times_s[clan, m],
-                                    self._succeeded[clan, m])
-                    for m in range(c.n_children + 1)] for clan in range(c.n_clans)]
-        return GenerationSummary(self.generation, tuple(self._learn(members)))
-
-    def _clan_trials(self, clan):
-        return self._plan[clan * (self.config.n_children + 1):
-                          (clan + 1) * (self.config.n_children + 1)]
-
-
-class BestSoFar(BatchOptimizer):
-    """
-    A search whose clan answer is its best-mean candidate so far (random search, TPE).
-
-    Clan ``c`` is the slot ``c`` of each generation's batch; its best starts as the
-    grandparent (clan 0's member 0 in generation 0, judged on its R attempts there) and is
-    replaced by a candidate of the clan with a higher mean score. In the ClanSummary the
-    'parent' is the best before this generation, ``child_took_over`` says it was replaced.
-    """
-
-    def _prepare(self, config):
-        self._best = [None] * config.n_clans   # (genes, _MemberAttempts) of each clan
-
-    def _learn(self, members):
-        if self.generation == 0:
-            grandparent = (self._clan_trials(0)[0].genes, members[0][0])
-            self._best = [grandparent] * self.config.n_clans
-        self._learn_values([[float(m.scores.mean()) for m in clan] for clan in members])
-        clans = []
-        for clan, attempts in enumerate(members):
-            before_genes, before = self._best[clan]
-            means = [float(m.scores.mean()) for m in attempts]
-            member = int(np.argmax(means))   # first of equal bests
-            took_over = bool(means[member] > float(before.scores.mean()))
-            if took_over:
-                self._best[clan] = (self._clan_trials(clan)[member].genes, attempts[member])
-            genes, best = self._best[clan]
-            self._parents[clan] = genes
-            sigma = self.config.sigma0.copy()
-            clans.append(ClanSummary(
-                clan=clan, parent_mean_score=float(before.scores.mean()),
-                parent_mean_time_s=float(before.times_s.mean()),
-                best_member=member if took_over else 0,
-                best_mean_score=float(best.scores.mean()),
-                best_mean_time_s=float(best.times_s.mean()),
-                best_success_rate=float(best.succeeded.mean()), best_attempts=len(best.scores),
-                child_took_over=took_over, sigma_used=sigma, sigma_next=sigma,
-                best_genes=np.array(genes, dtype=float),
-                note=f'{self.name}: best-mean candidate of clan {clan} so far'))
-        return clans
-
-    def _learn_values(self, means):
-        """Tell the sampler every candidate's mean score, ``means[clan][member]``."""
+    @abc.abstractmethod
+    def _finish_generation(self) -> GenerationSummary:
+        """Learn from the complete generation; return its summary."""

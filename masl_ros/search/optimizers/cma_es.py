@@ -25,11 +25,11 @@ actually run. The draws do not depend on the model, so a resumed run draws alike
 import cmaes
 import numpy as np
 
-from masl_ros.search.ga import ClanSummary
+from masl_ros import seeds
 from masl_ros.search.gene_space import CMAES
-from masl_ros.search.optimizers.base import BatchOptimizer, derived_seed
+from masl_ros.search.optimizers.base import ClanSummary
+from masl_ros.search.optimizers.batch import BatchOptimizer
 
-CMA_KEY = 6
 MEAN = 'mean'
 
 
@@ -47,7 +47,7 @@ class CMAESearch(BatchOptimizer):
         with np.errstate(divide='ignore'):
             self.es = [cmaes.CMA(mean=config.grandparent[self.dims] / self._scale, sigma=1.0,
                                  bounds=np.column_stack([lo, hi]),
-                                 seed=derived_seed(config.seed, CMA_KEY, clan),
+                                 seed=seeds.seed32(config.seed, seeds.CMA, clan),
                                  population_size=config.n_children)
                        for clan in range(config.n_clans)]
 

@@ -10,11 +10,10 @@ baseline.
 
 import numpy as np
 
+from masl_ros import seeds
 from masl_ros.search.assist import RANDOM
 from masl_ros.search.gene_space import RANDOM_SEARCH
-from masl_ros.search.optimizers.base import BestSoFar
-
-RANDOM_KEY = 4
+from masl_ros.search.optimizers.batch import BestSoFar
 
 
 class RandomSearch(BestSoFar):
@@ -25,8 +24,7 @@ class RandomSearch(BestSoFar):
     def _propose(self, use_model):
         c = self.config
         n = c.n_clans * (c.n_children + 1)
-        rng = np.random.default_rng(np.random.SeedSequence(
-            c.seed, spawn_key=(RANDOM_KEY, self.generation)))
+        rng = seeds.generator(c.seed, seeds.RANDOM_SEARCH, self.generation)
         values = rng.uniform(c.lo[self.dims], c.hi[self.dims], size=(n, len(self.dims)))
         genes = np.array([self.genes_of(v) for v in values])
         if self.generation == 0:

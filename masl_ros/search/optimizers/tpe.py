@@ -18,11 +18,10 @@ No model assistance: TPE is sequential and ranks its own candidates (its l(x)/g(
 import optuna
 from optuna.distributions import FloatDistribution
 
+from masl_ros import seeds
 from masl_ros.search.assist import RANDOM
 from masl_ros.search.gene_space import TPE
-from masl_ros.search.optimizers.base import BestSoFar, derived_seed
-
-TPE_KEY = 5
+from masl_ros.search.optimizers.batch import BestSoFar
 
 
 def _param(gene: int) -> str:
@@ -37,7 +36,7 @@ class TPESearch(BestSoFar):
     def _prepare(self, config):
         super()._prepare(config)
         optuna.logging.set_verbosity(optuna.logging.WARNING)
-        sampler = optuna.samplers.TPESampler(seed=derived_seed(config.seed, TPE_KEY))
+        sampler = optuna.samplers.TPESampler(seed=seeds.seed32(config.seed, seeds.TPE))
         self.study = optuna.create_study(direction='maximize', sampler=sampler)
         self._distributions = {_param(i): FloatDistribution(float(config.lo[i]),
                                                             float(config.hi[i]))
